@@ -1,0 +1,34 @@
+// The topic table: for each wire type, its DDS topic name and its QoS profile names.
+//
+// One row per type of idl/wire/*.idl, defined in topics.cc (the only file besides participant.cc
+// that includes Fast DDS headers, so the rest of the code compiles fast). Profile names refer to
+// idl/wire/qos_profiles.xml; a profile that is missing there fails loudly when an endpoint is
+// created, never silently falls back to default QoS.
+#pragma once
+
+#include <string_view>
+
+namespace eprosima::fastdds::dds {
+class TopicDataType;
+}
+
+namespace gw::dds {
+
+struct TopicDescriptor {
+  std::string_view topic_name;      // e.g. "gw/rl/EpisodeChunk"
+  std::string_view writer_profile;  // default <data_writer> profile
+  std::string_view reader_profile;  // default <data_reader> profile
+  bool keyed;
+  // A new Fast DDS type support object; the participant takes ownership. Its getName() is the
+  // versioned type name DDS matches on ("gw::rl::v1::EpisodeChunk").
+  eprosima::fastdds::dds::TopicDataType* (*make_type_support)();
+};
+
+// Specialised in topics.cc for every wire type; using any other type fails at link time.
+template <class T>
+const TopicDescriptor& TopicFor();
+
+// Profile of the best-effort reader a monitor uses for any topic.
+inline constexpr std::string_view kMonitorReaderProfile = "monitor_reader";
+
+}  // namespace gw::dds

@@ -1,0 +1,381 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  gwnav QoS profiles for Fast DDS 2.9 (the only place QoS is set; code never builds QoS by hand,
+  because XML applies only through create_*_with_profile and the *_QOS_DEFAULT constants).
+
+  Participant (transport) profiles
+    loopback   the default. UDPv4 on 127.0.0.1 only: built-in transports off (no shared memory,
+               no UDP on other interfaces), discovery by unicast initial peer 127.0.0.1, and an
+               explicit metatraffic unicast locator so no multicast locator is ever created or
+               announced. Restartable: kill -9 leaves nothing behind and peers reconnect.
+    local      shared memory (32 MiB segment: a 1.2 MB PolicyWeights fits without fragmenting the
+               segment) plus the same UDPv4 loopback transport for discovery and as fallback.
+               Faster for big samples, but 2.9.1 shared memory does not reconnect to a peer that
+               crashed and restarted: use it for processes that stop cleanly.
+  Both raise maxInitialPeersRange to 64 so up to 64 participants on one host find each other
+  (the default 4 only reaches participant ids 0-3), and use 4 MiB socket buffers (7 k vs
+  27-35 k msg/s measured in shared/TOOLCHAIN.md).
+
+  Endpoint profiles are named <topic>_writer / <topic>_reader after DESIGN.md section 6; the
+  table in idl/dds/topics.cc maps each type to them. data_sharing is OFF everywhere: our types
+  are unbounded, so Fast DDS could not use it anyway, and saying so keeps behaviour explicit.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>gw_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>gw_shm_32mib</transport_id>
+        <type>SHM</type>
+        <segment_size>33554432</segment_size>
+        <maxInitialPeersRange>64</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="loopback" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- 20 s by default: a crashed peer would linger that long. -->
+            <leaseDuration><sec>10</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>gw_udp_loopback</transport_id>
+        </userTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="local">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>gw_shm_32mib</transport_id>
+          <transport_id>gw_udp_loopback</transport_id>
+        </userTransports>
+      </rtps>
+    </participant>
+
+    <!-- ===== EpisodeChunk: actor -> learner. Reliable, volatile; the writer keeps the last 64
+         chunks for repair, the learner keeps all until it has taken them. A short heartbeat
+         repairs a lost fragment in ~50 ms instead of the 3 s default. ===== -->
+    <data_writer profile_name="episode_chunk_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind>
+          <max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="episode_chunk_reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== PolicyWeights: learner -> actors, testbench. The newest one only, and a reader
+         that joins late still gets it (transient-local on both ends). ===== -->
+    <data_writer profile_name="policy_weights_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind>
+          <max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="policy_weights_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- ===== ActorStatus: keyed by actor id; the newest heartbeat per actor for late joiners.
+         Manual liveliness: an actor asserts it with every heartbeat (>= 1 Hz), so a killed
+         actor is seen as gone 3 s later. max_instances is 10 by default: raised. ===== -->
+    <data_writer profile_name="actor_status_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>1</sec><nanosec>0</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="actor_status_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== ActorControl: operator / learner -> actors, keyed by actor id. Volatile on
+         purpose: a restarted actor must not obey a stale STOP. ===== -->
+    <data_writer profile_name="actor_control_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="actor_control_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== EvalResult: actor -> learner, monitors; the last 100 for late joiners. ===== -->
+    <data_writer profile_name="eval_result_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="eval_result_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== TrainingStats: learner -> monitors at 1 Hz; the last 10 for late joiners. ===== -->
+    <data_writer profile_name="training_stats_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="training_stats_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== FluoroFrame: imaging -> tracker. Best effort: a late frame is worthless. ===== -->
+    <data_writer profile_name="fluoro_frame_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="fluoro_frame_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- ===== TrackingPoints: tracker -> testbench actor at 7.5 Hz. Deadline = 2 frame
+         periods (266.7 ms): a missed deadline means tracking is lost. Lifespan 100 ms: a
+         stale tip position must never drive the wire. ===== -->
+    <data_writer profile_name="tracking_points_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>266666667</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>100000000</nanosec></duration></lifespan>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="tracking_points_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>266666667</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>100000000</nanosec></duration></lifespan>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== ManipulatorCommand: testbench actor -> manipulator. Reliable, newest only,
+         deadline 2 control periods, lifespan 100 ms. Exclusive ownership: the manipulator
+         obeys the strongest live writer, so a safety or teleop writer (strength 100) outranks
+         the policy (strength 10) the moment it writes, and the policy regains control only
+         when that writer goes away. ===== -->
+    <data_writer profile_name="manipulator_command_policy_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>266666667</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>100000000</nanosec></duration></lifespan>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_writer profile_name="manipulator_command_safety_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>266666667</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>100000000</nanosec></duration></lifespan>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>100</value></ownershipStrength>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="manipulator_command_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>266666667</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>100000000</nanosec></duration></lifespan>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== ManipulatorState: manipulator -> any, best effort, newest only. ===== -->
+    <data_writer profile_name="manipulator_state_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="manipulator_state_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== Monitors: best effort and volatile, so they are compatible with every writer
+         above and never hold a reliable writer back. ===== -->
+    <data_reader profile_name="monitor_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+  </profiles>
+</dds>
