@@ -1,0 +1,61 @@
+#include "deploy/runtime/process_config.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "deploy/runtime/logging.h"
+#include "idl/config/dds.pb.h"
+
+namespace gw::deploy {
+
+namespace pb = google::protobuf;
+
+void AddProcessFlags(CommandLine& cli, const std::string& role) {
+  cli.AddFlag("config", "FILE", "configuration in protobuf text format", DefaultConfigPath(role));
+  cli.AddFlag("domain", "N", "DDS domain id 0-232 (overrides dds.domain_id)");
+  cli.AddFlag("transport", "PROFILE",
+              "DDS transport profile: loopback or local (overrides dds.transport_profile)");
+  cli.AddSwitch("print-config", "print the effective configuration and exit");
+  cli.AddFlag("log-level", "LEVEL", std::string(kLogLevels), "info");
+}
+
+std::string DefaultConfigPath(const std::string& role) {
+  const std::string file = role + ".pbtxt";
+  std::error_code error;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const auto beside = exe.parent_path().parent_path() / "share/gwnav/config" / file;
+    if (std::filesystem::is_regular_file(beside)) return beside.string();
+  }
+  return std::string(GWNAV_SOURCE_CONFIG_DIR) + "/" + file;
+}
+
+ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role,
+                               pb::Message* config, const gw::config::ExtraChecks& extra) {
+  const std::string path = cli.Get("config").empty() ? DefaultConfigPath(role) : cli.Get("config");
+  gw::config::LoadConfigFile(path, config, extra);
+
+  const pb::FieldDescriptor* dds_field = config->GetDescriptor()->FindFieldByName("dds");
+  const bool has_dds = dds_field && dds_field->message_type() ==
+                                        gw::config::DdsConfig::descriptor();
+  if ((cli.IsSet("domain") || cli.IsSet("transport")) && !has_dds) {
+    throw UsageError("--domain/--transport: the " + role + " config has no dds section");
+  }
+  if (has_dds) {
+    auto* dds = static_cast<gw::config::DdsConfig*>(
+        config->GetReflection()->MutableMessage(config, dds_field));
+    if (cli.IsSet("domain")) dds->set_domain_id(static_cast<int32_t>(cli.GetInt("domain", 0, 232)));
+    if (cli.IsSet("transport")) {
+      if (cli.Get("transport").empty()) throw UsageError("--transport expects a profile name");
+      dds->set_transport_profile(cli.Get("transport"));
+    }
+  }
+  if (cli.GetSwitch("print-config")) {
+    std::cout << "# effective " << role << " configuration (from " << path << ")\n"
+              << gw::config::ConfigToText(*config);
+    return ConfigAction::kPrinted;
+  }
+  return ConfigAction::kRun;
+}
+
+}  // namespace gw::deploy

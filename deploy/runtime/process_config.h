@@ -1,0 +1,34 @@
+// The conventions every gwnav process follows for its configuration and identity:
+//   --config FILE         protobuf text config; default share/gwnav/config/<role>.pbtxt
+//   --domain N            overrides dds.domain_id
+//   --transport PROFILE   overrides dds.transport_profile (loopback, local, ...)
+//   --print-config        prints the effective config (after overrides) and exits 0
+//   --log-level LEVEL     trace|debug|info|warn|error|off
+// A main declares its own flags, calls AddProcessFlags(), parses, then LoadProcessConfig().
+#pragma once
+
+#include <google/protobuf/message.h>
+
+#include <string>
+
+#include "deploy/runtime/command_line.h"
+#include "idl/config/config_loader.h"
+
+namespace gw::deploy {
+
+void AddProcessFlags(CommandLine& cli, const std::string& role);
+
+// The default config file of a role: share/gwnav/config/<role>.pbtxt beside bin/, else the copy
+// in deploy/config/ of the source tree.
+std::string DefaultConfigPath(const std::string& role);
+
+enum class ConfigAction { kRun, kPrinted };
+
+// Loads --config (or the default) into `config`, applies --domain / --transport to its "dds"
+// field, validates everything (bounds, `extra`), and prints it if --print-config was given.
+// Throws gw::config::ConfigError (file:line:col messages) or UsageError.
+ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role,
+                               google::protobuf::Message* config,
+                               const gw::config::ExtraChecks& extra = {});
+
+}  // namespace gw::deploy

@@ -1,0 +1,89 @@
+// gw-config: checks and prints gwnav process configurations without starting a process.
+//
+//   gw-config check ROLE [FILE]   validate FILE (default: the role's default config); exit 0
+//                                 if valid, 1 with every problem as file:line:col otherwise
+//   gw-config print ROLE [FILE]   print the effective configuration
+//   gw-config roles               list the roles
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "actor_worker/actor_worker_config.h"
+#include "deploy/runtime/command_line.h"
+#include "deploy/runtime/process_config.h"
+#include "learner/learner_config.h"
+#include "manipulator_agent/manipulator_agent_config.h"
+#include "tracker/tracker_config.h"
+
+namespace {
+
+namespace pb = google::protobuf;
+using gw::config::ConfigChecker;
+
+struct Role {
+  std::unique_ptr<pb::Message> (*make)();
+  void (*check)(const pb::Message&, ConfigChecker&);
+};
+
+template <class Config, void (*Check)(const Config&, ConfigChecker&)>
+Role MakeRole() {
+  return Role{[]() -> std::unique_ptr<pb::Message> { return std::make_unique<Config>(); },
+              [](const pb::Message& m, ConfigChecker& c) {
+                Check(static_cast<const Config&>(m), c);
+              }};
+}
+
+const std::map<std::string, Role>& Roles() {
+  static const std::map<std::string, Role> roles = {
+      {"learner", MakeRole<gw::config::LearnerConfig, gw::learner::CheckLearnerConfig>()},
+      {"actor_worker",
+       MakeRole<gw::config::ActorWorkerConfig, gw::actor::CheckActorWorkerConfig>()},
+      {"tracker", MakeRole<gw::config::TrackerConfig, gw::tracker::CheckTrackerConfig>()},
+      {"manipulator_agent", MakeRole<gw::config::ManipulatorAgentConfig,
+                                     gw::manipulator::CheckManipulatorAgentConfig>()},
+  };
+  return roles;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gw::deploy::CommandLine cli("gw-config", "Checks or prints a gwnav process configuration.");
+  cli.AllowPositional("check|print ROLE [FILE] | roles");
+  try {
+    if (!cli.Parse(argc, argv)) {
+      std::cout << cli.Usage();
+      return 0;
+    }
+    const auto& args = cli.positional();
+    if (args.size() == 1 && args[0] == "roles") {
+      for (const auto& [name, role] : Roles()) std::cout << name << "\n";
+      return 0;
+    }
+    if (args.size() < 2 || args.size() > 3 || (args[0] != "check" && args[0] != "print")) {
+      throw gw::deploy::UsageError("expected 'check ROLE [FILE]', 'print ROLE [FILE]' or 'roles'");
+    }
+    const auto it = Roles().find(args[1]);
+    if (it == Roles().end()) {
+      throw gw::deploy::UsageError("unknown role '" + args[1] +
+                                   "' (gw-config roles lists them)");
+    }
+    const std::string path = args.size() == 3 ? args[2] : gw::deploy::DefaultConfigPath(args[1]);
+    auto config = it->second.make();
+    gw::config::LoadConfigFile(path, config.get(), [&](ConfigChecker& checker) {
+      it->second.check(*config, checker);
+    });
+    if (args[0] == "print") {
+      std::cout << gw::config::ConfigToText(*config);
+    } else {
+      std::cout << path << ": ok\n";
+    }
+    return 0;
+  } catch (const gw::deploy::UsageError& e) {
+    std::cerr << "gw-config: " << e.what() << "\n\n" << cli.Usage();
+    return 2;
+  } catch (const gw::config::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  }
+}
