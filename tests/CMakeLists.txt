@@ -1,0 +1,53 @@
+# Tests: tests/<component>/ for unit tests, tests/integration/ for several processes, tests/bench/
+# for benchmarks (which print figures and never pass/fail on time).
+#
+# Every test executable is one CTest test with its own DDS domain (GWNAV_TEST_DOMAIN, handed
+# out deterministically from 10 upwards, at most 100), so parallel ctest runs never cross-talk.
+# Test binaries go to build/tests/bin; product binaries stay alone in build/bin.
+set(GWNAV_TEST_BIN ${CMAKE_BINARY_DIR}/tests/bin)
+
+add_library(gwnav_test_support STATIC support/child_process.cc support/wire_samples.cc)
+target_include_directories(gwnav_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gwnav_test_support PUBLIC idl)
+target_compile_options(gwnav_test_support PRIVATE ${GWNAV_WARNINGS})
+
+set_property(GLOBAL PROPERTY GWNAV_NEXT_TEST_DOMAIN 10)
+
+# Hands out the next free test domain in `out_var`.
+function(gwnav_allocate_domain out_var)
+  get_property(domain GLOBAL PROPERTY GWNAV_NEXT_TEST_DOMAIN)
+  if(domain GREATER 100)
+    message(FATAL_ERROR "more tests than DDS test domains 10-100")
+  endif()
+  math(EXPR next "${domain} + 1")
+  set_property(GLOBAL PROPERTY GWNAV_NEXT_TEST_DOMAIN ${next})
+  set(${out_var} ${domain} PARENT_SCOPE)
+endfunction()
+
+set(GWNAV_TEST_ENV_MODIFICATION
+  "ROS_DISCOVERY_SERVER=unset:" "FASTRTPS_DEFAULT_PROFILES_FILE=unset:")
+
+# gwnav_test(NAME LABEL SOURCES ... LIBS ... [TIMEOUT s] [RUN_SERIAL])
+function(gwnav_test name label)
+  cmake_parse_arguments(T "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} gwnav_test_support GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${GWNAV_WARNINGS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${GWNAV_TEST_BIN})
+  gwnav_allocate_domain(domain)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES
+    LABELS ${label}
+    TIMEOUT ${T_TIMEOUT}
+    RUN_SERIAL ${T_RUN_SERIAL}
+    ENVIRONMENT "GWNAV_TEST_DOMAIN=${domain};GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml;GWNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GWNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+    ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")
+endfunction()
+
+add_subdirectory(idl)
+add_subdirectory(deploy)
+add_subdirectory(integration)
+add_subdirectory(bench)

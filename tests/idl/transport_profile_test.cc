@@ -1,0 +1,92 @@
+// The transport profiles say what DESIGN.md promises: "loopback" sends on 127.0.0.1 only and
+// never multicasts; "local" adds shared memory; wrong names fail loudly. The announced
+// locators of a discovered peer are checked too, since that is what other participants use.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "idl/dds/participant.h"
+#include "tests/support/child_process.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using gw::dds::Participant;
+using gw::dds::ParticipantOptions;
+
+ParticipantOptions Options(const std::string& profile, const std::string& name) {
+  ParticipantOptions options;
+  options.domain_id = static_cast<uint32_t>(gw::testing::TestDomain());
+  options.profile = profile;
+  options.name = name;
+  return options;
+}
+
+bool OnLoopback(const std::string& locator) {
+  return locator.find("[127.0.0.1]") != std::string::npos;
+}
+
+TEST(TransportProfile, LoopbackUsesOnlyUdpOnLocalhostAndNoMulticast) {
+  Participant participant(Options("loopback", "probe"));
+  const auto t = participant.Transport();
+  EXPECT_FALSE(t.builtin_transports);
+  ASSERT_EQ(t.transports.size(), 1u);
+  EXPECT_EQ(t.transports[0], "UDPv4 interfaces=[127.0.0.1]");
+  EXPECT_TRUE(t.metatraffic_multicast.empty());
+  EXPECT_TRUE(t.default_multicast.empty());
+  ASSERT_FALSE(t.metatraffic_unicast.empty());
+  ASSERT_FALSE(t.initial_peers.empty());
+  for (const auto& l : t.metatraffic_unicast) EXPECT_TRUE(OnLoopback(l)) << l;
+  for (const auto& l : t.default_unicast) EXPECT_TRUE(OnLoopback(l)) << l;
+  for (const auto& l : t.initial_peers) EXPECT_TRUE(OnLoopback(l)) << l;
+}
+
+TEST(TransportProfile, LocalAddsSharedMemoryBesideLoopbackUdp) {
+  Participant participant(Options("local", "probe"));
+  const auto t = participant.Transport();
+  EXPECT_FALSE(t.builtin_transports);
+  EXPECT_NE(std::find(t.transports.begin(), t.transports.end(), "SHM segment=33554432"),
+            t.transports.end());
+  EXPECT_NE(std::find(t.transports.begin(), t.transports.end(), "UDPv4 interfaces=[127.0.0.1]"),
+            t.transports.end());
+  EXPECT_TRUE(t.metatraffic_multicast.empty());
+}
+
+TEST(TransportProfile, DiscoveredPeersAnnounceOnlyLoopbackUnicastLocators) {
+  Participant a(Options("loopback", "a"));
+  Participant b(Options("loopback", "b"));
+  ASSERT_TRUE(a.WaitForDiscovered(1, 10s));
+  ASSERT_TRUE(b.WaitForDiscovered(1, 10s));
+  const auto peers = a.DiscoveredParticipants();
+  ASSERT_EQ(peers.size(), 1u);
+  EXPECT_EQ(peers[0].name, "b");
+  EXPECT_TRUE(peers[0].multicast_locators.empty());
+  ASSERT_FALSE(peers[0].unicast_locators.empty());
+  for (const auto& l : peers[0].unicast_locators) EXPECT_TRUE(OnLoopback(l)) << l;
+}
+
+TEST(TransportProfile, UnknownProfileNamesTheProfileAndFile) {
+  try {
+    Participant participant(Options("lopback", "x"));
+    FAIL() << "no error";
+  } catch (const gw::dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown DDS transport profile 'lopback'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TransportProfile, DomainAbove232IsRefused) {
+  ParticipantOptions options = Options("loopback", "x");
+  options.domain_id = 233;
+  EXPECT_THROW(Participant{options}, gw::dds::DdsError);
+}
+
+TEST(TransportProfile, UnknownEndpointProfileIsRefused) {
+  Participant participant(Options("loopback", "x"));
+  EXPECT_THROW(participant.MakeWriter<gw::rl::v1::TrainingStats>("no_such_writer"),
+               gw::dds::DdsError);
+}
+
+}  // namespace

@@ -1,0 +1,32 @@
+# Multi-process tests of the wire contract. gw-wire-peer is the other process.
+add_executable(gw-wire-peer wire_peer_main.cc)
+target_link_libraries(gw-wire-peer PRIVATE deploy idl gwnav_test_support)
+target_compile_options(gw-wire-peer PRIVATE ${GWNAV_WARNINGS})
+set_target_properties(gw-wire-peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${GWNAV_TEST_BIN})
+
+set(peer_libs idl deploy)
+gwnav_test(wire_roundtrip_test integration SOURCES wire_roundtrip_test.cc LIBS ${peer_libs})
+gwnav_test(policy_weights_test integration SOURCES policy_weights_test.cc LIBS ${peer_libs})
+gwnav_test(discovery_test integration SOURCES discovery_test.cc LIBS ${peer_libs} TIMEOUT 180)
+gwnav_test(actor_status_test integration SOURCES actor_status_test.cc LIBS ${peer_libs})
+# Serial: it compares /dev/shm before and after, which another test's participants would disturb.
+gwnav_test(clean_shutdown_test integration SOURCES clean_shutdown_test.cc LIBS ${peer_libs}
+  RUN_SERIAL)
+foreach(t wire_roundtrip_test policy_weights_test discovery_test actor_status_test
+          clean_shutdown_test)
+  add_dependencies(${t} gw-wire-peer)
+endforeach()
+
+# No packet leaves loopback: inside a network namespace of its own with a veth interface,
+# the round-trip and weights tests run and its transmit counter must not move; a control run
+# with Fast DDS's untouched defaults must move it (so the check can see traffic at all).
+# Needs root for the namespace; skipped (exit 77) otherwise.
+gwnav_allocate_domain(netns_domain)
+add_test(NAME loopback_only_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loopback_only_test.sh
+          ${GWNAV_TEST_BIN}/gw-wire-peer ${CMAKE_CURRENT_SOURCE_DIR}/fastdds_defaults_profile.xml
+          ${GWNAV_TEST_BIN}/wire_roundtrip_test ${GWNAV_TEST_BIN}/policy_weights_test)
+set_tests_properties(loopback_only_test PROPERTIES
+  LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77
+  ENVIRONMENT "GWNAV_TEST_DOMAIN=${netns_domain};GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml"
+  ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")

@@ -1,0 +1,182 @@
+// gw-wire-peer: the other process in the wire-contract tests (and a manual diagnostic).
+//
+//   echo       republishes every sample of every wire type from <topic> on <topic>/echo
+//   discover   waits until --expect other participants are discovered, prints "discovered N"
+//   weights    publishes one PolicyWeights of --floats parameters (transient-local), then stays
+//   status     publishes --instances keyed ActorStatus instances, asserting liveliness
+// Every mode prints "ready" once its endpoints exist, runs until SIGINT/SIGTERM or --seconds,
+// and then closes its participant cleanly (exit code 0), or 1 if its goal was not reached.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "deploy/runtime/command_line.h"
+#include "deploy/runtime/logging.h"
+#include "deploy/runtime/shutdown_signal.h"
+#include "idl/dds/crc32.h"
+#include "idl/dds/participant.h"
+#include "tests/support/wire_samples.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using gw::deploy::ShutdownSignal;
+
+struct EchoLane {
+  virtual ~EchoLane() = default;
+  virtual size_t Pump() = 0;
+};
+
+template <class T>
+struct TypedEcho : EchoLane {
+  explicit TypedEcho(gw::dds::Participant& p)
+      : reader(p.MakeReader<T>()),
+        writer(p.MakeWriterOnTopic<T>(std::string(gw::dds::TopicFor<T>().topic_name) + "/echo")) {}
+  size_t Pump() override {
+    size_t n = 0;
+    while (auto sample = reader.TakeNext()) {
+      writer.Write(*sample);
+      ++n;
+    }
+    return n;
+  }
+  gw::dds::Reader<T> reader;
+  gw::dds::Writer<T> writer;
+};
+
+// Runs until a stop was requested or the deadline passed, calling step() every period.
+template <class Step>
+void RunUntilStopped(std::chrono::steady_clock::time_point deadline,
+                     std::chrono::milliseconds period, Step step) {
+  while (!ShutdownSignal::Requested() && std::chrono::steady_clock::now() < deadline) {
+    step();
+    ShutdownSignal::WaitFor(period);
+  }
+}
+
+int RunEcho(gw::dds::Participant& p, std::chrono::steady_clock::time_point deadline) {
+  using namespace gw::rl::v1;
+  using namespace gw::tb::v1;
+  std::vector<std::unique_ptr<EchoLane>> lanes;
+  lanes.push_back(std::make_unique<TypedEcho<EpisodeChunk>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<PolicyWeights>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<ActorStatus>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<ActorControl>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<EvalResult>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<TrainingStats>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<FluoroFrame>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<TrackingPoints>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<ManipulatorCommand>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<ManipulatorState>>(p));
+  std::cout << "ready" << std::endl;
+  size_t echoed = 0;
+  RunUntilStopped(deadline, 2ms, [&] {
+    for (auto& lane : lanes) echoed += lane->Pump();
+  });
+  std::cout << "echoed " << echoed << std::endl;
+  return 0;
+}
+
+int RunDiscover(gw::dds::Participant& p, size_t expect,
+                std::chrono::steady_clock::time_point deadline) {
+  std::cout << "ready" << std::endl;
+  bool reached = false;
+  RunUntilStopped(deadline, 50ms, [&] {
+    if (!reached && p.DiscoveredCount() >= expect) {
+      reached = true;
+      std::cout << "discovered " << p.DiscoveredCount() << std::endl;
+    }
+  });
+  return reached ? 0 : 1;
+}
+
+int RunWeights(gw::dds::Participant& p, size_t floats, uint64_t version,
+               std::chrono::steady_clock::time_point deadline) {
+  auto writer = p.MakeWriter<gw::rl::v1::PolicyWeights>();
+  const auto weights = gw::testing::MakePolicyWeights(version, floats);
+  std::cout << "ready" << std::endl;
+  if (!writer.Write(weights)) {
+    std::cout << "write failed" << std::endl;
+    return 1;
+  }
+  std::cout << "published version " << weights.version() << " crc " << weights.crc32()
+            << std::endl;
+  RunUntilStopped(deadline, 100ms, [] {});
+  return 0;
+}
+
+int RunStatus(gw::dds::Participant& p, uint32_t instances,
+              std::chrono::steady_clock::time_point deadline) {
+  auto writer = p.MakeWriter<gw::rl::v1::ActorStatus>();
+  std::cout << "ready" << std::endl;
+  for (uint32_t id = 0; id < instances; ++id) {
+    if (!writer.Write(gw::testing::MakeActorStatus(id, id))) {
+      std::cout << "write failed for actor " << id << std::endl;
+      return 1;
+    }
+  }
+  std::cout << "published " << instances << std::endl;
+  RunUntilStopped(deadline, 500ms, [&] { writer.AssertLiveliness(); });
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gw::deploy::CommandLine cli("gw-wire-peer", "Test peer for the gwnav wire contract.");
+  cli.AllowPositional("echo|discover|weights|status");
+  cli.AddFlag("domain", "N", "DDS domain id", "0");
+  cli.AddFlag("transport", "PROFILE", "DDS transport profile", "loopback");
+  cli.AddFlag("dds-profiles", "FILE", "QoS profiles file (default: the installed one)");
+  cli.AddFlag("name", "NAME", "participant name", "gw-wire-peer");
+  cli.AddFlag("seconds", "S", "stop after this long at the latest", "60");
+  cli.AddFlag("expect", "N", "discover: participants to wait for", "1");
+  cli.AddFlag("floats", "N", "weights: parameter count", "300000");
+  cli.AddFlag("version", "V", "weights: version (also the content seed)", "1");
+  cli.AddFlag("instances", "N", "status: ActorStatus instances", "30");
+  cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "warn");
+  try {
+    if (!cli.Parse(argc, argv)) {
+      std::cout << cli.Usage();
+      return 0;
+    }
+    if (cli.positional().size() != 1) throw gw::deploy::UsageError("expected one mode");
+    gw::deploy::InitLogging("wire_peer", static_cast<int>(getpid()), cli.Get("log-level"));
+    ShutdownSignal::Install();
+    const std::string mode = cli.positional()[0];
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::milliseconds(static_cast<int64_t>(
+                              cli.GetDouble("seconds") * 1000));
+    gw::dds::ParticipantOptions options;
+    options.domain_id = static_cast<uint32_t>(cli.GetInt("domain", 0, gw::dds::kMaxDomainId));
+    options.profile = cli.Get("transport");
+    options.name = cli.Get("name");
+    options.profiles_file = cli.Get("dds-profiles");
+    gw::dds::Participant participant(options);
+    if (mode == "echo") return RunEcho(participant, deadline);
+    if (mode == "discover") {
+      return RunDiscover(participant, static_cast<size_t>(cli.GetInt("expect", 0, 1000)),
+                         deadline);
+    }
+    if (mode == "weights") {
+      return RunWeights(participant, static_cast<size_t>(cli.GetInt("floats", 1, 100000000)),
+                        static_cast<uint64_t>(cli.GetInt("version", 0, INT64_MAX)), deadline);
+    }
+    if (mode == "status") {
+      return RunStatus(participant, static_cast<uint32_t>(cli.GetInt("instances", 1, 1000)),
+                       deadline);
+    }
+    throw gw::deploy::UsageError("unknown mode '" + mode + "'");
+  } catch (const gw::deploy::UsageError& e) {
+    std::cerr << "gw-wire-peer: " << e.what() << "\n\n" << cli.Usage();
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "gw-wire-peer: " << e.what() << "\n";
+    return 1;
+  }
+}

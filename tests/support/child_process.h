@@ -1,0 +1,47 @@
+// A child process for multi-process tests and benchmarks: started with fork + exec, its stdout
+// and stderr written to a file, always ended (SIGKILL by recorded pid, then reaped) when the
+// object goes away, so no test leaves a process behind.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gw::testing {
+
+class ChildProcess {
+ public:
+  // argv[0] is the executable path. Output goes to output_path (truncated).
+  ChildProcess(std::vector<std::string> argv, std::string output_path);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  void Signal(int signal_number) const;
+  // Exit code (or 128 + signal) once it ended; nullopt if still running after timeout.
+  std::optional<int> WaitExit(std::chrono::milliseconds timeout);
+  // Polls the output file until it contains `needle`; false on timeout or early exit.
+  bool WaitForOutput(std::string_view needle, std::chrono::milliseconds timeout);
+  std::string Output() const;
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+  std::string output_path_;
+};
+
+// Folder of the running executable (build/tests/bin for tests, build/bin for benchmarks).
+std::string ExecutableDir();
+
+// The DDS domain CTest gave this test (GWNAV_TEST_DOMAIN), unique per test executable.
+int TestDomain();
+
+// A fresh, empty temporary folder for this test's files.
+std::string MakeTempDir(std::string_view prefix);
+
+}  // namespace gw::testing
