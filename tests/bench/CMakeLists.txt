@@ -1,0 +1,5 @@
+# Benchmarks print figures (JSON on stdout); they never pass or fail on time. They land in
+# build/bin beside the product binaries.
+add_executable(wire_bench wire_bench.cc)
+target_link_libraries(wire_bench PRIVATE idl deploy gwnav_test_support)
+target_compile_options(wire_bench PRIVATE ${GWNAV_WARNINGS})
