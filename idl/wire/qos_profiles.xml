@@ -88,12 +88,21 @@
       </rtps>
     </participant>
 
-    <!-- ===== EpisodeChunk: actor -> learner. Reliable, volatile; the writer keeps the last 64
-         chunks for repair, the learner keeps all until it has taken them. A short heartbeat
-         repairs a lost fragment in ~50 ms instead of the 3 s default. ===== -->
+    <!-- ===== EpisodeChunk: actor -> learner. Reliable, volatile, and flow-controlled by the
+         writer's history: KEEP_ALL with at most 8 unacknowledged chunks, so write() blocks
+         (up to max_blocking_time, then returns false and the actor keeps the chunk) instead of
+         overwriting. DESIGN.md section 6 says writer keep-last 64; measured with wire_bench
+         (15 writers, 49 KB chunks, loopback): keep-last 64 collapsed to ~180 chunks/s with
+         1.2 M UDP receive-buffer drops (64 chunks x 15 writers overflow the 4 MiB socket
+         buffer and every drop costs a repair), KEEP_ALL/8 gave ~12,000 chunks/s and no drop,
+         16 gave drops again. A short heartbeat repairs a loss in ~50 ms, not 3 s. ===== -->
     <data_writer profile_name="episode_chunk_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>8</max_samples>
+          <allocated_samples>8</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind>
