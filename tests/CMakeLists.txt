@@ -26,6 +26,12 @@ endfunction()
 
 set(GWNAV_TEST_ENV_MODIFICATION
   "ROS_DISCOVERY_SERVER=unset:" "FASTRTPS_DEFAULT_PROFILES_FILE=unset:")
+if(GWNAV_SANITIZE)
+  # Debian's libfastrtps 2.9.1 frees an RTPSReader member with a sized delete of the wrong
+  # size (inside the library, seen in ~RTPSReader): not ours to fix, so that one check is off.
+  # Everything else AddressSanitizer and UBSan find still fails the test.
+  list(APPEND GWNAV_TEST_ENV_MODIFICATION "ASAN_OPTIONS=set:new_delete_type_mismatch=0")
+endif()
 
 # gwnav_test(NAME LABEL SOURCES ... LIBS ... [TIMEOUT s] [RUN_SERIAL])
 function(gwnav_test name label)
