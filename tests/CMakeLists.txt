@@ -3,8 +3,8 @@
 #
 # Every test executable is one CTest test with its own DDS domain (GWNAV_TEST_DOMAIN, handed
 # out deterministically from 10 upwards, at most 100), so parallel ctest runs never cross-talk.
-# Test binaries go to build/tests/bin; product binaries stay alone in build/bin.
-set(GWNAV_TEST_BIN ${CMAKE_BINARY_DIR}/tests/bin)
+# Test binaries land in build/bin like every executable.
+set(GWNAV_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 
 add_library(gwnav_test_support STATIC support/child_process.cc support/wire_samples.cc)
 target_include_directories(gwnav_test_support PUBLIC ${CMAKE_SOURCE_DIR})
@@ -42,7 +42,6 @@ function(gwnav_test name label)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} gwnav_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${GWNAV_WARNINGS})
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${GWNAV_TEST_BIN})
   gwnav_allocate_domain(domain)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES

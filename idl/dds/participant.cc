@@ -124,7 +124,9 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
         peer.name = info.info.m_participantName.to_string();
         peer.guid_prefix = guid.str();
         for (const auto* list : {&info.info.metatraffic_locators, &info.info.default_locators}) {
-          for (const auto& locator : list->unicast) peer.unicast_locators.push_back(ToString(locator));
+          for (const auto& locator : list->unicast) {
+            peer.unicast_locators.push_back(ToString(locator));
+          }
           for (const auto& locator : list->multicast) {
             peer.multicast_locators.push_back(ToString(locator));
           }

@@ -136,7 +136,8 @@ ChunkFigures MeasureChunks(const std::string& self, const std::string& dir, int 
   // Wait for the first chunk, skip the warm-up, then count a fixed window.
   reader.WaitForData(30s);
   std::vector<gw::rl::v1::EpisodeChunk> batch;
-  const auto start = Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(warmup_s * 1000));
+  const auto start =
+      Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(warmup_s * 1000));
   const auto end = start + std::chrono::milliseconds(static_cast<int64_t>(window_s * 1000));
   size_t chunks = 0, bytes = 0, chunk_bytes = 0;
   while (Clock::now() < end) {
@@ -256,8 +257,8 @@ int main(int argc, char** argv) {
                             static_cast<int>(cli.GetInt("id", 0, 1000)),
                             role.empty() ? cli.Get("log-level") : "warn");
     if (role == "chunk-writer") {
-      return RunChunkWriter(domain, cli.Get("transport"), static_cast<int>(cli.GetInt("id", 0, 1000)),
-                            cli.GetDouble("seconds"));
+      return RunChunkWriter(domain, cli.Get("transport"),
+                            static_cast<int>(cli.GetInt("id", 0, 1000)), cli.GetDouble("seconds"));
     }
     if (role == "weights-reader") {
       return RunWeightsReader(domain, cli.Get("transport"),

@@ -2,7 +2,6 @@
 add_executable(gw-wire-peer wire_peer_main.cc)
 target_link_libraries(gw-wire-peer PRIVATE deploy idl gwnav_test_support)
 target_compile_options(gw-wire-peer PRIVATE ${GWNAV_WARNINGS})
-set_target_properties(gw-wire-peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${GWNAV_TEST_BIN})
 
 set(peer_libs idl deploy)
 gwnav_test(wire_roundtrip_test integration SOURCES wire_roundtrip_test.cc LIBS ${peer_libs})

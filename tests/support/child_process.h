@@ -35,7 +35,7 @@ class ChildProcess {
   std::string output_path_;
 };
 
-// Folder of the running executable (build/tests/bin for tests, build/bin for benchmarks).
+// Folder of the running executable (build/bin).
 std::string ExecutableDir();
 
 // The DDS domain CTest gave this test (GWNAV_TEST_DOMAIN), unique per test executable.
