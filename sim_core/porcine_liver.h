@@ -1,0 +1,59 @@
+// The built-in vessel model "porcine_liver_v1": a procedural porcine liver venous tree, and a
+// seeded generator of its variations (for generalisation work).
+//
+// Anatomy (DESIGN.md section 4, after Karstensen et al., IJCARS 2022, porcine liver veins):
+// inferior vena cava (IVC) about 16 mm in diameter in the pig, splitting into vena hepatica
+// dextra, intermedia and sinistra with ostia of 10-16 mm that taper to 4-5 mm over 60-100 mm;
+// each with 3-6 larger side branches of 2-6 mm diameter leaving 40-70 deg off the parent; two
+// small inferior veins below the trifurcation as entanglement traps (not navigable). The
+// insertion point is on the IVC axis 40 mm below the trifurcation, pointing cranially (+z).
+// Frame: x lateral (patient's left > 0), y anterior-posterior (depth, away from the detector),
+// z cranial. Units mm. Deterministic: the same parameters (or seed) give the same tree.
+#pragma once
+
+#include <cstdint>
+
+#include "sim_core/vessel_tree.h"
+
+namespace gw::sim {
+
+struct HepaticVeinParameters {
+  const char* name;
+  double azimuth_deg;        // around the IVC axis, 0 = +x
+  double elevation_deg;      // angle off the IVC axis (+z) at the ostium
+  double curvature_per_mm;   // how fast the vein bends further away from the IVC axis
+  double ostium_radius_mm;
+  double end_radius_mm;
+  double length_mm;
+  int side_branches;
+};
+
+struct LiverParameters {
+  double ivc_radius_mm = 8.0;
+  double trifurcation_z_mm = 0.0;
+  HepaticVeinParameters veins[3] = {
+      {"vena_hepatica_dextra", 180.0, 55.0, 0.004, 7.0, 2.25, 95.0, 5},
+      {"vena_hepatica_intermedia", 80.0, 30.0, 0.005, 5.5, 2.25, 70.0, 4},
+      {"vena_hepatica_sinistra", 10.0, 50.0, 0.004, 6.0, 2.25, 80.0, 4},
+  };
+  double side_branch_angle_min_deg = 40.0;
+  double side_branch_angle_max_deg = 70.0;
+  double side_radius_min_mm = 1.0;   // 2 mm diameter
+  double side_radius_max_mm = 3.0;   // 6 mm diameter
+  double side_length_min_mm = 25.0;
+  double side_length_max_mm = 45.0;
+  bool inferior_traps = true;
+  uint64_t layout_seed = 1;  // where side branches sit on their parent
+};
+
+// The spec of a liver tree; VesselTree validates it.
+VesselSpec MakeLiverSpec(const LiverParameters& parameters);
+
+// porcine_liver_v1: the nominal parameters above.
+VesselSpec PorcineLiverV1();
+
+// A variation: every angle +-10 deg, radii and lengths +-15 %, 3-6 side branches per vein,
+// layout from the seed. Seed 0 is not special; the same seed always gives the same tree.
+LiverParameters SampleLiverParameters(uint64_t seed);
+
+}  // namespace gw::sim

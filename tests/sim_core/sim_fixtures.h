@@ -1,0 +1,75 @@
+// Shared set-ups for the simulator tests: simple vessels with known geometry and wire configs
+// whose parameters make a closed form apply.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "sim_core/vessel_tree.h"
+#include "sim_core/wire_model.h"
+#include "idl/config/sim.pb.h"
+
+namespace gw::sim::testing {
+
+// A straight tube along +z from z = -50 to z = length - 50, radius r; insertion at z = -40.
+inline VesselSpec StraightTube(double radius_mm, double length_mm = 300) {
+  VesselSpec spec;
+  spec.name = "straight_tube";
+  BranchSpec b;
+  b.name = "tube";
+  for (double z = -50; z <= length_mm - 50 + 1e-9; z += 2.0) {
+    b.points_mm.emplace_back(0, 0, z);
+    b.radii_mm.push_back(radius_mm);
+  }
+  spec.branches.push_back(b);
+  spec.insertion = {"tube", Vec3(0, 0, -40), Vec3::UnitZ()};
+  return spec;
+}
+
+// A Y: a trunk along +z, two children leaving at +-angle in the x-z plane (left: -x).
+inline VesselSpec YBifurcation(double angle_deg = 40, double trunk_radius = 4,
+                               double child_radius = 2.5) {
+  VesselSpec spec;
+  spec.name = "y_bifurcation";
+  BranchSpec trunk;
+  trunk.name = "trunk";
+  for (double z = -60; z <= 0 + 1e-9; z += 2.0) {
+    trunk.points_mm.emplace_back(0, 0, z);
+    trunk.radii_mm.push_back(trunk_radius);
+  }
+  spec.branches.push_back(trunk);
+  const double a = angle_deg * 3.14159265358979323846 / 180.0;
+  for (int side = 0; side < 2; ++side) {
+    BranchSpec c;
+    c.name = side == 0 ? "left" : "right";
+    c.parent = "trunk";
+    const Vec3 dir((side == 0 ? -1 : 1) * std::sin(a), 0, std::cos(a));
+    const Vec3 start(0, 0, -2);
+    for (double s = 0; s <= 80 + 1e-9; s += 2.0) {
+      c.points_mm.push_back(start + s * dir);
+      c.radii_mm.push_back(child_radius);
+    }
+    spec.branches.push_back(c);
+  }
+  spec.insertion = {"trunk", Vec3(0, 0, -55), Vec3::UnitZ()};
+  return spec;
+}
+
+// The default wire config (actor_worker.pbtxt's sim block) without the need of a file.
+inline gw::config::SimConfig DefaultSimConfig() {
+  gw::config::SimConfig c;
+  *c.mutable_wire() = WirePreset("radifocus_m");
+  c.mutable_stepper()->set_substeps_per_control_step(2);
+  c.mutable_stepper()->set_max_newton_iterations(8);
+  c.mutable_stepper()->set_newton_tolerance(1e-3);
+  c.mutable_stepper()->set_rayleigh_mass_damping(0.1);
+  c.mutable_stepper()->set_rayleigh_stiffness_damping(0.2);
+  c.mutable_contact()->set_stiffness_n_per_mm(50);
+  c.mutable_contact()->set_friction_coefficient(0.1);
+  c.mutable_contact()->set_friction_smoothing_speed_mm_s(0.5);
+  c.set_max_inserted_length_mm(400);
+  c.set_initial_inserted_length_mm(10);
+  return c;
+}
+
+}  // namespace gw::sim::testing

@@ -1,0 +1,164 @@
+// Vessel geometry: the built-in liver model's anatomy, its determinism, the generator, the
+// JSON format round trip, and the errors a bad file meets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "sim_core/porcine_liver.h"
+#include "sim_core/vessel_file.h"
+#include "sim_core/vessel_tree.h"
+#include "tests/sim_core/sim_fixtures.h"
+
+namespace gw::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string ErrorOf(const std::string& json) {
+  try {
+    VesselTree tree(ParseVesselJson(json, "tree.json"));
+  } catch (const VesselError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kValid = R"({
+  "name": "tiny", "units": "mm",
+  "branches": [
+    {"name": "ivc", "parent": null, "navigable": false,
+     "points": [[0, 0, 0, 5], [0, 0, 20, 5], [0, 0, 40, 5]]},
+    {"name": "rhv", "parent": "ivc", "navigable": true,
+     "points": [[1, 0, 30, 3], [10, 0, 40, 3], [20, 0, 50, 2]]}
+  ],
+  "insertion": {"branch": "ivc", "point": [0, 0, 5], "direction": [0, 0, 1]}
+})";
+
+std::string Edit(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(PorcineLiver, AnatomyFollowsTheDesignTable) {
+  const VesselTree liver(PorcineLiverV1());
+  EXPECT_EQ(liver.name(), "porcine_liver_v1");
+  const int ivc = liver.BranchIndex("vena_cava_inferior");
+  ASSERT_EQ(ivc, 0);
+  EXPECT_NEAR(2 * liver.branches()[ivc].radii_mm[0], 16.0, 1e-9);  // pig IVC ~16 mm
+  int hepatic = 0;
+  for (const char* name : {"vena_hepatica_dextra", "vena_hepatica_intermedia",
+                           "vena_hepatica_sinistra"}) {
+    const int b = liver.BranchIndex(name);
+    ASSERT_GE(b, 0) << name;
+    ++hepatic;
+    EXPECT_EQ(liver.parent_of(b), ivc);
+    const auto& radii = liver.branches()[b].radii_mm;
+    EXPECT_GE(2 * radii.front(), 10.0) << name;  // ostium 10-16 mm
+    EXPECT_LE(2 * radii.front(), 16.0) << name;
+    EXPECT_GE(2 * radii.back(), 4.0) << name;  // tapering to 4-5 mm
+    EXPECT_LE(2 * radii.back(), 5.0) << name;
+    const double length = liver.BranchLength(b);
+    EXPECT_GE(length, 60.0) << name;
+    EXPECT_LE(length, 100.0) << name;
+    int side = 0;
+    for (size_t c = 0; c < liver.branches().size(); ++c) {
+      if (liver.parent_of(static_cast<int>(c)) != b) continue;
+      ++side;
+      const auto& child = liver.branches()[c];
+      EXPECT_GE(2 * child.radii_mm.front(), 2.0 - 1e-9);
+      EXPECT_LE(2 * child.radii_mm.front(), 6.0 + 1e-9);
+      // Angle off the parent at the junction: 40-70 deg.
+      const Vec3 dir = (child.points_mm[1] - child.points_mm[0]).normalized();
+      const auto& pts = liver.branches()[b].points_mm;
+      size_t nearest = 0;
+      for (size_t k = 0; k + 1 < pts.size(); ++k) {
+        if ((pts[k] - child.points_mm[0]).norm() < (pts[nearest] - child.points_mm[0]).norm()) {
+          nearest = k;
+        }
+      }
+      const Vec3 axis = (pts[nearest + 1] - pts[nearest]).normalized();
+      const double angle = std::acos(std::clamp(dir.dot(axis), -1.0, 1.0)) * 180 / kPi;
+      EXPECT_GE(angle, 39.0) << child.name;
+      EXPECT_LE(angle, 71.0) << child.name;
+    }
+    EXPECT_GE(side, 3) << name;
+    EXPECT_LE(side, 6) << name;
+  }
+  EXPECT_EQ(hepatic, 3);
+  // The insertion point is in the IVC, below the trifurcation, pointing cranially.
+  EXPECT_EQ(liver.segments()[liver.insertion_segment()].branch, ivc);
+  EXPECT_LT(liver.insertion().point_mm.z(), 0.0);
+  EXPECT_NEAR(liver.insertion().direction.z(), 1.0, 1e-12);
+}
+
+TEST(PorcineLiver, IsDeterministicAndTheGeneratorVariesIt) {
+  const std::string a = VesselToJson(PorcineLiverV1());
+  EXPECT_EQ(a, VesselToJson(PorcineLiverV1()));
+  const std::string v1 = VesselToJson(MakeLiverSpec(SampleLiverParameters(7)));
+  EXPECT_EQ(v1, VesselToJson(MakeLiverSpec(SampleLiverParameters(7))));
+  EXPECT_NE(v1, VesselToJson(MakeLiverSpec(SampleLiverParameters(8))));
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    EXPECT_NO_THROW(VesselTree(MakeLiverSpec(SampleLiverParameters(seed)))) << "seed " << seed;
+  }
+}
+
+TEST(VesselFile, RoundTripsTheBuiltInModel) {
+  const VesselSpec spec = PorcineLiverV1();
+  const VesselSpec back = ParseVesselJson(VesselToJson(spec), "liver.json");
+  ASSERT_EQ(back.branches.size(), spec.branches.size());
+  for (size_t b = 0; b < spec.branches.size(); ++b) {
+    EXPECT_EQ(back.branches[b].name, spec.branches[b].name);
+    EXPECT_EQ(back.branches[b].parent, spec.branches[b].parent);
+    EXPECT_EQ(back.branches[b].navigable, spec.branches[b].navigable);
+    ASSERT_EQ(back.branches[b].points_mm.size(), spec.branches[b].points_mm.size());
+    for (size_t k = 0; k < spec.branches[b].points_mm.size(); ++k) {
+      EXPECT_LT((back.branches[b].points_mm[k] - spec.branches[b].points_mm[k]).norm(), 1e-3);
+    }
+  }
+  EXPECT_NO_THROW(VesselTree{back});
+}
+
+TEST(VesselFile, BadFilesMeetClearErrors) {
+  EXPECT_EQ(ErrorOf(kValid), "");
+  EXPECT_EQ(ErrorOf(Edit(kValid, "[10, 0, 40, 3]", "[10, 0, 40, -1]")),
+            "tree.json:7:44: branches[1].points[1]: radius must be > 0, got -1");
+  EXPECT_EQ(ErrorOf(Edit(kValid, "\"parent\": \"ivc\"", "\"parent\": \"ivx\"")),
+            "branch 'rhv' names parent 'ivx', which does not exist");
+  EXPECT_EQ(ErrorOf(Edit(kValid, "{\"name\": \"rhv\"", "{\"name\": \"ivc\"")),
+            "duplicate branch name 'ivc'");
+  EXPECT_NE(ErrorOf(Edit(kValid, "[1, 0, 30, 3]", "[30, 0, 30, 3]"))
+                .find("branch 'rhv' starts"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Edit(kValid, "\"point\": [0, 0, 5]", "\"point\": [40, 0, 5]"))
+                .find("insertion point lies"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf(Edit(kValid, "[0, 0, 20, 5]", "[0, 0, 20, NaN]")),
+            "tree.json:5:42: unexpected character 'N'");
+  EXPECT_EQ(ErrorOf(Edit(kValid, "\"navigable\": true", "\"navigabel\": true")),
+            "tree.json:6:51: branches[1]: unknown key \"navigabel\"");
+  EXPECT_EQ(ErrorOf(Edit(kValid, "[20, 0, 50, 2]]}", "[20, 0, 50, 2]]")).rfind("tree.json:8:", 0),
+            0u)
+      << ErrorOf(Edit(kValid, "[20, 0, 50, 2]]}", "[20, 0, 50, 2]]"));
+}
+
+TEST(VesselTree, TrackingFollowsTopologyAndNeverJumpsToAnUnconnectedVessel) {
+  const VesselTree y(testing::YBifurcation());
+  const int left = y.BranchIndex("left"), right = y.BranchIndex("right");
+  // Walk a point up the trunk and into the left child: the tracked segment follows.
+  int segment = y.insertion_segment();
+  for (double s = 0; s <= 53; s += 0.5) segment = y.Track(segment, Vec3(0, 0, -55 + s)).segment;
+  for (double s = 0; s <= 60; s += 0.5) {
+    const Vec3 p = Vec3(0, 0, -2) + s * Vec3(-std::sin(0.698), 0, std::cos(0.698));
+    segment = y.Track(segment, p).segment;
+  }
+  EXPECT_EQ(y.segments()[segment].branch, left);
+  // A point deep in the right child is not reachable from there in one track call.
+  const Vec3 far_right = Vec3(0, 0, -2) + 60 * Vec3(std::sin(0.698), 0, std::cos(0.698));
+  EXPECT_NE(y.segments()[y.Track(segment, far_right).segment].branch, right);
+  EXPECT_EQ(y.segments()[y.QueryGlobal(far_right).segment].branch, right);
+}
+
+}  // namespace
+}  // namespace gw::sim
