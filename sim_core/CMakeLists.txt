@@ -1,6 +1,20 @@
 # sim_core: the guidewire simulator. Knows nothing of DDS or learning: it links idl_config
-# (protobuf schemas) and never idl (DDS).
-add_library(sim_core STATIC sim_config.cc)
+# (protobuf schemas) and never idl (DDS). The pipeline is in the file names:
+# vessel_tree -> wire_model -> rod_geometry / newton_step (energy, contact, Newton) ->
+# simulator (insertion, control steps, outputs) -> carm / fluoroscopy (imaging).
+find_package(LAPACK REQUIRED)
+add_library(sim_core STATIC
+  band_system.cc
+  carm.cc
+  json.cc
+  newton_step.cc
+  porcine_liver.cc
+  sim_config.cc
+  simulator.cc
+  tracking.cc
+  vessel_file.cc
+  vessel_tree.cc
+  wire_model.cc)
 target_include_directories(sim_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(sim_core PUBLIC idl_config Eigen3::Eigen)
+target_link_libraries(sim_core PUBLIC idl_config Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})
 target_compile_options(sim_core PRIVATE ${GWNAV_WARNINGS})

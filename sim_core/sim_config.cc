@@ -18,6 +18,12 @@ void CheckSimConfig(const gw::config::SimConfig& config, const std::string& pref
   checker.Expect(wire.tip_bending_stiffness_n_mm2() <= wire.shaft_bending_stiffness_n_mm2(),
                  w + "tip_bending_stiffness_n_mm2",
                  "must not exceed wire.shaft_bending_stiffness_n_mm2 (the tip is the soft end)");
+  checker.Expect(config.initial_inserted_length_mm() < config.max_inserted_length_mm(),
+                 prefix + "initial_inserted_length_mm",
+                 "must be below max_inserted_length_mm");
+  checker.Expect(config.initial_inserted_length_mm() >= wire.tip_bend_length_mm() + 2.0,
+                 prefix + "initial_inserted_length_mm",
+                 "must hold the angled tip (tip_bend_length_mm + 2 mm) inside the vessel");
   checker.Expect(config.max_inserted_length_mm() <= wire.total_length_mm(),
                  prefix + "max_inserted_length_mm", "must not exceed wire.total_length_mm");
 }

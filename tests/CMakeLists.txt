@@ -54,5 +54,6 @@ endfunction()
 
 add_subdirectory(idl)
 add_subdirectory(deploy)
+add_subdirectory(sim_core)
 add_subdirectory(integration)
 add_subdirectory(bench)

@@ -1,0 +1,33 @@
+#include "sim_core/carm.h"
+
+#include <cmath>
+
+namespace gw::sim {
+
+CArm::CArm(const CArmGeometry& geometry) : g_(geometry) {
+  const double a = g_.lao_deg * 3.14159265358979323846 / 180.0;
+  u_axis_ = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+  depth_axis_ = Eigen::Vector3d(-std::sin(a), std::cos(a), 0);  // from source to detector
+}
+
+double CArm::MagnificationAt(const Eigen::Vector3d& p) const {
+  const double depth = (p - g_.isocenter_mm).dot(depth_axis_);  // > 0 towards the detector
+  return g_.source_to_image_mm / (g_.source_to_isocenter_mm + depth);
+}
+
+Eigen::Vector2d CArm::ProjectToDetector(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d r = p - g_.isocenter_mm;
+  const double m = MagnificationAt(p);
+  return Eigen::Vector2d(m * r.dot(u_axis_), m * r.z());
+}
+
+Eigen::Vector2d CArm::ToIsocenterMm(const Eigen::Vector3d& p) const {
+  return ProjectToDetector(p) / magnification();
+}
+
+Eigen::Vector2d CArm::ToPixel(const Eigen::Vector3d& p) const {
+  const Eigen::Vector2d d = ProjectToDetector(p) / g_.pixel_pitch_mm;
+  return Eigen::Vector2d(0.5 * g_.width_px + d.x(), 0.5 * g_.height_px - d.y());
+}
+
+}  // namespace gw::sim
