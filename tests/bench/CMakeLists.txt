@@ -3,3 +3,7 @@
 add_executable(wire_bench wire_bench.cc)
 target_link_libraries(wire_bench PRIVATE idl deploy gwnav_test_support)
 target_compile_options(wire_bench PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(sim_bench sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE sim_core deploy)
+target_compile_options(sim_bench PRIVATE ${GWNAV_WARNINGS})

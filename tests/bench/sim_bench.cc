@@ -1,0 +1,110 @@
+// sim_bench: control steps per second of the guidewire simulator on one core, on the built-in
+// porcine liver model with the wire pushed past the trifurcation and pressing on the walls,
+// under random and "wiggle" actions. Prints one JSON object.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <string>
+
+#include "deploy/runtime/command_line.h"
+#include "idl/config/actor_worker.pb.h"
+#include "idl/config/config_loader.h"
+#include "deploy/runtime/process_config.h"
+#include "sim_core/porcine_liver.h"
+#include "sim_core/simulator.h"
+
+namespace {
+
+using gw::sim::Action;
+using Clock = std::chrono::steady_clock;
+
+struct Figures {
+  double steps_per_s = 0, real_time_factor = 0, newton_per_step = 0, nodes = 0;
+  double contact_nodes = 0, max_force_n = 0;
+};
+
+template <class Policy>
+Figures Measure(const gw::config::SimConfig& config, const gw::sim::VesselTree& liver,
+                double period_s, int steps, Policy policy) {
+  gw::sim::Simulator sim(config, liver, period_s);
+  // Warm-up: 75 mm in (the trifurcation is 40 mm above the insertion point), in contact.
+  while (sim.state().inserted_mm < 85) sim.Step(Action{1.0, 10.0});
+  long newton = 0;
+  double nodes = 0, contacts = 0, max_force = 0;
+  const auto start = Clock::now();
+  for (int k = 0; k < steps; ++k) {
+    Action a = policy(k);
+    // Keep the insertion between 70 and 160 mm so the wire stays past the trifurcation.
+    if (sim.state().inserted_mm < 70) a.translation_mm_s = std::abs(a.translation_mm_s);
+    if (sim.state().inserted_mm > 160) a.translation_mm_s = -std::abs(a.translation_mm_s);
+    const auto& out = sim.Step(a);
+    newton += out.newton_iterations;
+    nodes += sim.state().num_active;
+    for (int i = 0; i + 2 < sim.state().num_active; ++i) contacts += sim.state().normal_force_n[i] > 0;
+    max_force = std::max(max_force, out.max_contact_force_n);
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  Figures f;
+  f.steps_per_s = steps / seconds;
+  f.real_time_factor = f.steps_per_s * period_s;
+  f.newton_per_step = static_cast<double>(newton) / steps;
+  f.nodes = nodes / steps;
+  f.contact_nodes = contacts / steps;
+  f.max_force_n = max_force;
+  return f;
+}
+
+std::string Json(const Figures& f) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer,
+                "{\"control_steps_per_s\": %.1f, \"real_time_factor\": %.1f, "
+                "\"newton_iterations_per_step\": %.2f, \"mean_nodes\": %.1f, "
+                "\"mean_nodes_in_contact\": %.1f, \"max_contact_force_n\": %.2f}",
+                f.steps_per_s, f.real_time_factor, f.newton_per_step, f.nodes, f.contact_nodes,
+                f.max_force_n);
+  return buffer;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gw::deploy::CommandLine cli("sim_bench", "Guidewire simulator speed on the porcine liver model.");
+  cli.AddFlag("steps", "N", "control steps per action source", "3000");
+  cli.AddFlag("config", "FILE", "actor config whose sim block is used",
+              gw::deploy::DefaultConfigPath("actor_worker"));
+  try {
+    if (!cli.Parse(argc, argv)) {
+      std::cout << cli.Usage();
+      return 0;
+    }
+    gw::config::ActorWorkerConfig actor;
+    gw::config::LoadConfigFile(cli.Get("config"), &actor);
+    const double period_s = 1.0 / actor.task().control_frequency_hz();
+    const int steps = static_cast<int>(cli.GetInt("steps", 1, 10000000));
+    const gw::sim::VesselTree liver(gw::sim::PorcineLiverV1());
+    std::mt19937_64 rng(1);
+    auto uniform = [&](double lo, double hi) {
+      return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    };
+    std::cerr << "sim_bench: " << steps << " random-action steps...\n";
+    const Figures random = Measure(actor.sim(), liver, period_s, steps, [&](int) {
+      return Action{uniform(-6.28, 6.28), uniform(-10, 10)};
+    });
+    std::cerr << "sim_bench: " << steps << " wiggle steps...\n";
+    const Figures wiggle = Measure(actor.sim(), liver, period_s, steps, [](int k) {
+      // Rotate back and forth every 4 steps while pushing and pulling every 12.
+      return Action{(k / 4) % 2 ? 6.28 : -6.28, (k / 12) % 2 ? -5.0 : 5.0};
+    });
+    std::printf("{\"vessel\": \"porcine_liver_v1\", \"wire\": \"%s\", \"substeps\": %d,\n"
+                " \"control_steps_per_s\": %.1f, \"real_time_factor\": %.1f,\n"
+                " \"random\": %s,\n \"wiggle\": %s}\n",
+                actor.sim().wire().name().c_str(), actor.sim().stepper().substeps_per_control_step(),
+                random.steps_per_s, random.real_time_factor, Json(random).c_str(),
+                Json(wiggle).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "sim_bench: " << e.what() << "\n";
+    return 1;
+  }
+}
