@@ -46,7 +46,9 @@ BranchSpec GrowVessel(const std::string& name, const std::string& parent, bool n
     b.radii_mm.push_back(r0 + (r1 - r0) * k / steps);
     // Bend towards `bend_towards` (its part orthogonal to the direction), a constant rate.
     Vec3 normal = bend_towards - bend_towards.dot(direction) * direction;
-    if (normal.norm() > 1e-9) direction = (direction + curvature * ds * normal.normalized()).normalized();
+    if (normal.norm() > 1e-9) {
+      direction = (direction + curvature * ds * normal.normalized()).normalized();
+    }
     p += ds * direction;
   }
   return b;

@@ -115,18 +115,18 @@ void Simulator::Reset() {
   step_ = 0;
   stalled_steps_ = 0;
   clamped_actions_ = 0;
-  ComputeOutput(Action{}, false, 0, 0);
+  ComputeOutput(false, 0, 0);
 }
 
 void Simulator::SetInsertion(double inserted_mm, double base_angle_rad) {
   Place(std::clamp(inserted_mm, min_inserted_mm_, config_.max_inserted_length_mm()),
         base_angle_rad);
-  ComputeOutput(Action{}, false, 0, 0);
+  ComputeOutput(false, 0, 0);
 }
 
 bool Simulator::SolveStatic(int iterations) {
   const bool ok = stepper_->SolveStatic(params_, external_, iterations, &state_);
-  ComputeOutput(Action{}, false, 0, 0);
+  ComputeOutput(false, 0, 0);
   return ok;
 }
 
@@ -229,13 +229,12 @@ const StepOutput& Simulator::Step(const Action& requested) {
   ++step_;
   const Segment& seg = vessel_.segments()[tip_segment_before];
   const double tip_advance = (state_.x_mm[0] - tip_before).dot((seg.b_mm - seg.a_mm).normalized());
-  ComputeOutput(a, clamped, tip_advance, to - from);
+  ComputeOutput(clamped, tip_advance, to - from);
   return output_;
 }
 
-void Simulator::ComputeOutput(const Action& applied, bool clamped, double tip_advance_mm,
+void Simulator::ComputeOutput(bool clamped, double tip_advance_mm,
                               double inserted_advance_mm) {
-  (void)applied;
   const int n = state_.num_active;
   const int free_nodes = n - 2;
   StepOutput& o = output_;
@@ -255,7 +254,9 @@ void Simulator::ComputeOutput(const Action& applied, bool clamped, double tip_ad
                    static_cast<int>(state_.inserted_mm / kTrackingSpacingMm) + 1, &o.tracking_mm);
   const Eigen::Vector2d origin = carm_.ToIsocenterMm(vessel_.insertion().point_mm);
   o.tracking_image_mm.clear();
-  for (const auto& p : o.tracking_mm) o.tracking_image_mm.push_back(carm_.ToIsocenterMm(p) - origin);
+  for (const auto& p : o.tracking_mm) {
+    o.tracking_image_mm.push_back(carm_.ToIsocenterMm(p) - origin);
+  }
 
   o.max_contact_force_n = 0;
   o.total_contact_force_n = 0;

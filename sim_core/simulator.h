@@ -103,8 +103,7 @@ class Simulator {
   bool AdvanceSubstep(double h, double inserted_from, double inserted_to, double angle_to,
                       int depth);
   void UpdateActive(double inserted_from, double inserted_to);
-  void ComputeOutput(const Action& applied, bool clamped, double tip_advance_mm,
-                     double inserted_advance_mm);
+  void ComputeOutput(bool clamped, double tip_advance_mm, double inserted_advance_mm);
 
   gw::config::SimConfig config_;
   const VesselTree& vessel_;

@@ -41,7 +41,9 @@ Figures Measure(const gw::config::SimConfig& config, const gw::sim::VesselTree& 
     const auto& out = sim.Step(a);
     newton += out.newton_iterations;
     nodes += sim.state().num_active;
-    for (int i = 0; i + 2 < sim.state().num_active; ++i) contacts += sim.state().normal_force_n[i] > 0;
+    for (int i = 0; i + 2 < sim.state().num_active; ++i) {
+      contacts += sim.state().normal_force_n[i] > 0;
+    }
     max_force = std::max(max_force, out.max_contact_force_n);
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -99,7 +101,8 @@ int main(int argc, char** argv) {
     std::printf("{\"vessel\": \"porcine_liver_v1\", \"wire\": \"%s\", \"substeps\": %d,\n"
                 " \"control_steps_per_s\": %.1f, \"real_time_factor\": %.1f,\n"
                 " \"random\": %s,\n \"wiggle\": %s}\n",
-                actor.sim().wire().name().c_str(), actor.sim().stepper().substeps_per_control_step(),
+                actor.sim().wire().name().c_str(),
+                actor.sim().stepper().substeps_per_control_step(),
                 random.steps_per_s, random.real_time_factor, Json(random).c_str(),
                 Json(wiggle).c_str());
     return 0;
