@@ -31,6 +31,18 @@ void TransportFrames(const RodState& from, RodState* to) {
   }
 }
 
+// The state moved by +h along DOF d (positions carry their frames along, twists do not).
+RodState Perturbed(const RodState& state, int d, double h) {
+  RodState out = state;
+  if ((d & 3) == 3) {
+    out.theta_rad[d >> 2] += h;
+  } else {
+    out.x_mm[d >> 2][d & 3] += h;
+    TransportFrames(state, &out);
+  }
+  return out;
+}
+
 struct SmallRod {
   WireModel model;
   RodState state;
@@ -101,16 +113,7 @@ TEST(RodGeometry, ElasticGradientMatchesFiniteDifferences) {
     ASSERT_GT(scale, 1.0);  // a perturbed rod has forces to check
     for (int d = 0; d < dofs; ++d) {
       const double h = 1e-6;
-      RodState plus = rod.state, minus = rod.state;
-      if ((d & 3) == 3) {
-        plus.theta_rad[d >> 2] += h;
-        minus.theta_rad[d >> 2] -= h;
-      } else {
-        plus.x_mm[d >> 2][d & 3] += h;
-        minus.x_mm[d >> 2][d & 3] -= h;
-        TransportFrames(rod.state, &plus);
-        TransportFrames(rod.state, &minus);
-      }
+      const RodState plus = Perturbed(rod.state, d, h), minus = Perturbed(rod.state, d, -h);
       const double fd = (stepper.ElasticEnergy(plus) - stepper.ElasticEnergy(minus)) / (2 * h);
       EXPECT_NEAR(gradient[d], fd, 1e-6 * scale) << "seed " << seed << " dof " << d;
     }
@@ -134,16 +137,7 @@ TEST(RodGeometry, GaussNewtonHessianIsExactAtTheRestShapeTurnedAboutTheShaft) {
   for (double h : hessian) scale = std::max(scale, std::abs(h));
   for (int d = 0; d < dofs; ++d) {
     const double h = 1e-6;
-    RodState plus = rod.state, minus = rod.state;
-    if ((d & 3) == 3) {
-      plus.theta_rad[d >> 2] += h;
-      minus.theta_rad[d >> 2] -= h;
-    } else {
-      plus.x_mm[d >> 2][d & 3] += h;
-      minus.x_mm[d >> 2][d & 3] -= h;
-      TransportFrames(rod.state, &plus);
-      TransportFrames(rod.state, &minus);
-    }
+    const RodState plus = Perturbed(rod.state, d, h), minus = Perturbed(rod.state, d, -h);
     std::vector<double> gp, gm;
     stepper.ElasticGradient(plus, &gp);
     stepper.ElasticGradient(minus, &gm);
