@@ -142,6 +142,50 @@ TEST(RodPhysics, RotatingTheAngledTipTowardsABranchThenPushingEntersIt) {
   }
 }
 
+// Capstan: pulling a wire back around a frictional bend of angle theta against a tension T1 at
+// its far end takes T2 = T1 e^(mu theta). A limp wire (EI 0.5 N mm^2, bending forces
+// negligible against 0.2 N) slides back at 2 mm/s, above the friction smoothing speed, with
+// Rayleigh damping nearly off so no viscous force adds to the friction.
+double CapstanRatio(double mu, double theta) {
+  auto config = testing::DefaultSimConfig();
+  auto* w = config.mutable_wire();
+  w->set_tip_angle_deg(0);
+  w->set_tip_bending_stiffness_n_mm2(0.5);
+  w->set_shaft_bending_stiffness_n_mm2(0.5);
+  w->set_shaft_edge_length_mm(2);
+  config.mutable_contact()->set_friction_coefficient(mu);
+  config.mutable_stepper()->set_rayleigh_stiffness_damping(0.001);
+  const VesselTree tube(testing::BentTube(theta));
+  Simulator sim(config, tube, kControlPeriodS);
+  // Thread the wire through the bend and 40 mm beyond it.
+  while (sim.state().inserted_mm < 35 + 20 * theta + 40) sim.Step(Action{0, 10});
+  const double tension_n = 0.2;
+  sim.external_forces().force_n.assign(sim.wire().num_nodes(), Vec3::Zero());
+  sim.external_forces().force_n[0] = tension_n * Vec3(std::sin(theta), 0, std::cos(theta));
+  for (int k = 0; k < 10; ++k) sim.Step(Action{0, 0});
+  double pull_n = 0;
+  int samples = 0;
+  for (int k = 0; k < 60; ++k) {
+    const auto& out = sim.Step(Action{0, -2});
+    if (k < 30) continue;  // steady sliding only
+    pull_n += -out.signals.base_force_n;  // tension at the base is a negative push
+    ++samples;
+  }
+  return pull_n / samples / tension_n;
+}
+
+TEST(RodPhysics, CapstanFrictionAroundABendGrowsAsExpMuTheta) {
+  for (double mu : {0.1, 0.3}) {
+    for (double theta : {kPi / 2, kPi}) {
+      const double expected = std::exp(mu * theta);
+      EXPECT_NEAR(CapstanRatio(mu, theta) / expected, 1.0, 0.10)
+          << "mu " << mu << " theta " << theta;
+    }
+  }
+  // Without friction the bend costs (almost) nothing.
+  EXPECT_NEAR(CapstanRatio(0.0, kPi / 2), 1.0, 0.10);
+}
+
 TEST(RodPhysics, SameActionsGiveTheSameTrajectoryBitForBit) {
   auto config = testing::DefaultSimConfig();
   const VesselTree y(testing::YBifurcation(40));

@@ -55,6 +55,32 @@ inline VesselSpec YBifurcation(double angle_deg = 40, double trunk_radius = 4,
   return spec;
 }
 
+// A tube of radius r: 40 mm straight along +z, then a circular bend of angle `bend_rad` and
+// centreline radius bend_radius_mm within the x-z plane, then 80 mm straight on.
+inline VesselSpec BentTube(double bend_rad, double bend_radius_mm = 20, double radius_mm = 2) {
+  VesselSpec spec;
+  spec.name = "bent_tube";
+  BranchSpec b;
+  b.name = "tube";
+  auto add = [&](const Vec3& p) {
+    b.points_mm.push_back(p);
+    b.radii_mm.push_back(radius_mm);
+  };
+  for (double z = -40; z < 0; z += 2.0) add(Vec3(0, 0, z));
+  const Vec3 center(bend_radius_mm, 0, 0);
+  const int arc_points = std::max(2, static_cast<int>(bend_rad * bend_radius_mm));
+  for (int k = 0; k <= arc_points; ++k) {
+    const double phi = bend_rad * k / arc_points;
+    add(center + bend_radius_mm * Vec3(-std::cos(phi), 0, std::sin(phi)));
+  }
+  const Vec3 end = b.points_mm.back();
+  const Vec3 exit(std::sin(bend_rad), 0, std::cos(bend_rad));
+  for (double s = 2; s <= 80; s += 2.0) add(end + s * exit);
+  spec.branches.push_back(b);
+  spec.insertion = {"tube", Vec3(0, 0, -35), Vec3::UnitZ()};
+  return spec;
+}
+
 // The default wire config (actor_worker.pbtxt's sim block) without the need of a file.
 inline gw::config::SimConfig DefaultSimConfig() {
   gw::config::SimConfig c;
