@@ -3,10 +3,12 @@
 # vessel_tree -> wire_model -> rod_geometry / newton_step (energy, contact, Newton) ->
 # simulator (insertion, control steps, outputs) -> carm / fluoroscopy (imaging).
 find_package(LAPACK REQUIRED)
+find_package(SuiteSparse REQUIRED)
 add_library(sim_core STATIC
   band_system.cc
   carm.cc
   json.cc
+  linear_solver.cc
   newton_step.cc
   porcine_liver.cc
   sim_config.cc
@@ -16,5 +18,5 @@ add_library(sim_core STATIC
   vessel_tree.cc
   wire_model.cc)
 target_include_directories(sim_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(sim_core PUBLIC idl_config Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})
+target_link_libraries(sim_core PUBLIC idl_config Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES} SuiteSparse::CHOLMOD)
 target_compile_options(sim_core PRIVATE ${GWNAV_WARNINGS})

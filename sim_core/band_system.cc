@@ -11,19 +11,14 @@
 #include <Eigen/Core>
 #pragma GCC diagnostic pop
 
-extern "C" {
-void dpbtrf_(const char* uplo, const int* n, const int* kd, double* ab, const int* ldab,
-             int* info);
-void dpbtrs_(const char* uplo, const int* n, const int* kd, const int* nrhs, const double* ab,
-             const int* ldab, double* b, const int* ldb, int* info);
-}
-
 namespace gw::sim {
 
-BandSystem::BandSystem(int max_dofs)
+BandSystem::BandSystem(int max_dofs, LinearSolverKind solver)
     : max_dofs_(max_dofs),
       band_(static_cast<size_t>(kHalfBandwidth + 1) * max_dofs, 0.0),
-      factor_(band_.size(), 0.0),
+      shifted_(band_.size(), 0.0),
+      rhs_(max_dofs, 0.0),
+      solver_(MakeLinearSolver(solver, max_dofs, kHalfBandwidth)),
       gradient_(max_dofs, 0.0) {}
 
 void BandSystem::Reset(int num_free, int num_total) {
@@ -122,22 +117,22 @@ void BandSystem::CopyHessianFrom(const BandSystem& other) {
 }
 
 bool BandSystem::Solve(std::vector<double>* dq) {
-  const int n = num_free_, kd = kHalfBandwidth, ldab = kHalfBandwidth + 1, one = 1;
+  const int n = num_free_, ldab = kHalfBandwidth + 1;
   if (n == 0) return true;
+  for (int i = 0; i < n; ++i) rhs_[i] = -gradient_[i];
   double max_diag = 0;
   for (int i = 0; i < n; ++i) max_diag = std::max(max_diag, band_[i * ldab]);
   for (int attempt = 0; attempt < 6; ++attempt) {
-    std::memcpy(factor_.data(), band_.data(), sizeof(double) * ldab * n);
+    const double* matrix = band_.data();
     if (attempt > 0) {
+      // Not positive definite (a Gauss-Newton Hessian can only lose definiteness to
+      // round-off): retry with a growing diagonal shift, a Levenberg-Marquardt step.
+      std::memcpy(shifted_.data(), band_.data(), sizeof(double) * ldab * n);
       const double shift = max_diag * std::pow(10.0, -10 + 2 * attempt);
-      for (int i = 0; i < n; ++i) factor_[i * ldab] += shift;
+      for (int i = 0; i < n; ++i) shifted_[i * ldab] += shift;
+      matrix = shifted_.data();
     }
-    int info = 0;
-    dpbtrf_("L", &n, &kd, factor_.data(), &ldab, &info);
-    if (info != 0) continue;
-    for (int i = 0; i < n; ++i) (*dq)[i] = -gradient_[i];
-    dpbtrs_("L", &n, &kd, &one, factor_.data(), &ldab, dq->data(), &n, &info);
-    if (info == 0) return true;
+    if (solver_->Solve(n, kHalfBandwidth, matrix, rhs_.data(), dq->data())) return true;
   }
   return false;
 }

@@ -1,6 +1,6 @@
 // BandSystem: the Newton system H dq = -g over the free DOFs of the wire, assembled from
-// residual terms r(q) (energy 1/2 |r|^2, Gauss-Newton Hessian J^T J), and solved by LAPACK's
-// band Cholesky (dpbtrf/dpbtrs).
+// residual terms r(q) (energy 1/2 |r|^2, Gauss-Newton Hessian J^T J), and solved by one of the
+// solvers of linear_solver.h (LAPACK's band Cholesky by default).
 //
 // DOF layout: node i owns 4i..4i+2 (position), edge i owns 4i+3 (twist). A residual touches
 // at most nodes i-1..i+1 and edges i-1, i (11 DOFs): a half-bandwidth of 10. DOFs >= num_free are
@@ -9,7 +9,10 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
+
+#include "sim_core/linear_solver.h"
 
 namespace gw::sim {
 
@@ -19,7 +22,8 @@ class BandSystem {
   static constexpr int kMaxResidualDofs = 11;
   static constexpr int kMaxResidualRows = 5;
 
-  explicit BandSystem(int max_dofs);
+  explicit BandSystem(int max_dofs,
+                      LinearSolverKind solver = LinearSolverKind::kLapackBand);
 
   // Starts a new system over num_free free DOFs and num_total DOFs in all.
   void Reset(int num_free, int num_total);
@@ -60,7 +64,9 @@ class BandSystem {
   int num_free_ = 0;
   int num_total_ = 0;
   std::vector<double> band_;     // LAPACK 'L' band storage, (kd+1) x num_free
-  std::vector<double> factor_;   // its Cholesky factor
+  std::vector<double> shifted_;  // the band with a diagonal shift, for retries
+  std::vector<double> rhs_;
+  std::unique_ptr<LinearSolver> solver_;
   std::vector<double> gradient_;
   double energy_ = 0;
 };

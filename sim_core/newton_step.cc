@@ -15,10 +15,11 @@ constexpr double kTwistSign = 1.0;
 
 }  // namespace
 
-RodStepper::RodStepper(const WireModel& model, const VesselTree* vessel)
+RodStepper::RodStepper(const WireModel& model, const VesselTree* vessel,
+                       LinearSolverKind solver)
     : model_(model),
       vessel_(vessel),
-      system_(4 * model.num_nodes()),
+      system_(4 * model.num_nodes(), solver),
       base_(4 * model.num_nodes()),
       dq_(4 * model.num_nodes(), 0.0),
       x_trial_(model.num_nodes()),

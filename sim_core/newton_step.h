@@ -49,7 +49,8 @@ struct ExternalForces {
 
 class RodStepper {
  public:
-  RodStepper(const WireModel& model, const VesselTree* vessel);
+  RodStepper(const WireModel& model, const VesselTree* vessel,
+             LinearSolverKind solver = LinearSolverKind::kLapackBand);
 
   // Advances `state` by one sub-step. Returns false (state unchanged) if Newton could not
   // produce a finite, energy-decreasing solution; the caller then sub-divides.

@@ -38,7 +38,12 @@ Simulator::Simulator(const gw::config::SimConfig& config, const VesselTree& vess
   params_.friction_smoothing_mm_s = config_.contact().friction_smoothing_speed_mm_s();
   // The tip may be withdrawn until two edges remain past the insertion point.
   min_inserted_mm_ = wire_.s_mm[2] + 1e-3;
-  stepper_ = std::make_unique<RodStepper>(wire_, &vessel_);
+  const auto solver = st.linear_solver() == gw::config::StepperConfig::CHOLMOD
+                          ? LinearSolverKind::kCholmod
+                          : st.linear_solver() == gw::config::StepperConfig::EIGEN_LDLT
+                                ? LinearSolverKind::kEigenLdlt
+                                : LinearSolverKind::kLapackBand;
+  stepper_ = std::make_unique<RodStepper>(wire_, &vessel_, solver);
   const int n = wire_.num_nodes();
   state_.x_mm.assign(n, Vec3::Zero());
   state_.v_mm_s.assign(n, Vec3::Zero());

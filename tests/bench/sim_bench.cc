@@ -98,13 +98,34 @@ int main(int argc, char** argv) {
       // Rotate back and forth every 4 steps while pushing and pulling every 12.
       return Action{(k / 4) % 2 ? 6.28 : -6.28, (k / 12) % 2 ? -5.0 : 5.0};
     });
+    // The same random actions with each linear solver (the issue asks to measure and keep the
+    // fastest for one wire).
+    std::string solvers;
+    for (auto [name, kind] : {std::pair{"lapack_band", gw::config::StepperConfig::LAPACK_BAND},
+                              std::pair{"eigen_ldlt", gw::config::StepperConfig::EIGEN_LDLT},
+                              std::pair{"cholmod", gw::config::StepperConfig::CHOLMOD}}) {
+      gw::config::SimConfig config = actor.sim();
+      config.mutable_stepper()->set_linear_solver(kind);
+      std::mt19937_64 solver_rng(2);
+      std::cerr << "sim_bench: " << steps / 2 << " random steps with " << name << "...\n";
+      const Figures f = Measure(config, liver, period_s, steps / 2, [&](int) {
+        const double r = static_cast<double>(solver_rng() >> 11) * 0x1.0p-53;
+        const double t = static_cast<double>(solver_rng() >> 11) * 0x1.0p-53;
+        return Action{-6.28 + 12.56 * r, -10 + 20 * t};
+      });
+      char item[96];
+      std::snprintf(item, sizeof item, "%s\"%s\": %.1f", solvers.empty() ? "" : ", ", name,
+                    f.steps_per_s);
+      solvers += item;
+    }
     std::printf("{\"vessel\": \"porcine_liver_v1\", \"wire\": \"%s\", \"substeps\": %d,\n"
                 " \"control_steps_per_s\": %.1f, \"real_time_factor\": %.1f,\n"
-                " \"random\": %s,\n \"wiggle\": %s}\n",
+                " \"random\": %s,\n \"wiggle\": %s,\n"
+                " \"control_steps_per_s_by_solver\": {%s}}\n",
                 actor.sim().wire().name().c_str(),
                 actor.sim().stepper().substeps_per_control_step(),
                 random.steps_per_s, random.real_time_factor, Json(random).c_str(),
-                Json(wiggle).c_str());
+                Json(wiggle).c_str(), solvers.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "sim_bench: " << e.what() << "\n";

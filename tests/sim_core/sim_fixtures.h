@@ -90,6 +90,7 @@ inline gw::config::SimConfig DefaultSimConfig() {
   c.mutable_stepper()->set_newton_tolerance(1e-3);
   c.mutable_stepper()->set_rayleigh_mass_damping(0.1);
   c.mutable_stepper()->set_rayleigh_stiffness_damping(0.2);
+  c.mutable_stepper()->set_linear_solver(gw::config::StepperConfig::LAPACK_BAND);
   c.mutable_contact()->set_stiffness_n_per_mm(50);
   c.mutable_contact()->set_friction_coefficient(0.1);
   c.mutable_contact()->set_friction_smoothing_speed_mm_s(0.5);
