@@ -1,0 +1,229 @@
+// gw-sim: runs the guidewire simulator from the command line.
+//
+//   gw-sim run --vessel porcine_liver_v1|FILE.json --wire radifocus_m|steve_parity|FILE.pbtxt
+//              --actions FILE.csv|random|wiggle --steps N --seed S --out DIR [--video]
+//   gw-sim export-vessel --vessel porcine_liver_v1 --out FILE.json
+//
+// `run` writes DIR/steps.csv (one row per control step), DIR/wire.png (the vessel tree with
+// the final wire and the tip's path, frontal and lateral) and with --video DIR/fluoro.avi
+// (synthetic fluoroscopy, 7.5 frames/s). Action CSV: header rotation_rad_s,translation_mm_s,
+// one row per control step. Exit codes: 0 done, 1 simulation or file error, 2 usage error.
+#include <spdlog/spdlog.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "deploy/runtime/command_line.h"
+#include "deploy/runtime/logging.h"
+#include "deploy/runtime/process_config.h"
+#include "idl/config/actor_worker.pb.h"
+#include "sim_core/fluoroscopy.h"
+#include "sim_core/porcine_liver.h"
+#include "sim_core/scene_picture.h"
+#include "sim_core/sim_config.h"
+#include "sim_core/simulator.h"
+#include "sim_core/vessel_file.h"
+#include "sim_core/wire_model.h"
+
+namespace {
+
+using gw::deploy::UsageError;
+using gw::sim::Action;
+
+class FileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<Action> ReadActions(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw FileError(path + ": cannot open the action file");
+  std::string line;
+  auto trim = [](std::string s) {
+    s.erase(std::remove_if(s.begin(), s.end(), [](char c) { return c == ' ' || c == '\r'; }),
+            s.end());
+    return s;
+  };
+  if (!std::getline(file, line) || trim(line) != "rotation_rad_s,translation_mm_s") {
+    throw FileError(path + ":1: the header must be 'rotation_rad_s,translation_mm_s', got '" +
+                    trim(line) + "'");
+  }
+  std::vector<Action> actions;
+  for (int number = 2; std::getline(file, line); ++number) {
+    const std::string row = trim(line);
+    if (row.empty()) continue;
+    std::istringstream in(row);
+    Action a;
+    char comma = 0;
+    std::string rest;
+    if (!(in >> a.rotation_rad_s >> comma >> a.translation_mm_s) || comma != ',' || (in >> rest)) {
+      throw FileError(path + ":" + std::to_string(number) +
+                      ": expected two numbers 'rotation_rad_s,translation_mm_s', got '" + row +
+                      "'");
+    }
+    actions.push_back(a);
+  }
+  return actions;
+}
+
+gw::config::WireConfig ReadWire(const std::string& name_or_path) {
+  if (name_or_path == "radifocus_m" || name_or_path == "steve_parity") {
+    return gw::sim::WirePreset(name_or_path);
+  }
+  if (!std::filesystem::is_regular_file(name_or_path)) {
+    throw FileError("--wire '" + name_or_path + "' is neither a built-in wire (radifocus_m, "
+                    "steve_parity) nor a readable WireConfig text file");
+  }
+  gw::config::WireConfig wire;
+  gw::config::LoadConfigFile(name_or_path, &wire);
+  return wire;
+}
+
+int Run(const gw::deploy::CommandLine& cli) {
+  gw::config::ActorWorkerConfig actor;
+  gw::config::LoadConfigFile(cli.Get("config"), &actor);
+  gw::config::SimConfig sim_config = actor.sim();
+  *sim_config.mutable_wire() = ReadWire(cli.Get("wire"));
+  gw::config::ConfigChecker checker(cli.Get("config"), sim_config, nullptr);
+  gw::config::CheckBounds(sim_config, checker);
+  gw::sim::CheckSimConfig(sim_config, "sim.", checker);
+  if (!checker.problems().empty()) throw gw::config::ConfigError(checker.problems());
+
+  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(cli.Get("vessel"));
+  const double period_s = 1.0 / actor.task().control_frequency_hz();
+  gw::sim::ActionLimits limits{actor.task().max_rotation_speed_rad_s(),
+                               actor.task().max_translation_speed_mm_s()};
+  gw::sim::Simulator sim(sim_config, vessel, period_s, limits);
+
+  const std::string source = cli.Get("actions");
+  std::vector<Action> script;
+  if (source != "random" && source != "wiggle") script = ReadActions(source);
+  int steps = static_cast<int>(cli.GetInt("steps", 1, 10000000));
+  if (!script.empty() && (!cli.IsSet("steps") || steps > static_cast<int>(script.size()))) {
+    steps = static_cast<int>(script.size());
+  }
+  std::mt19937_64 rng(static_cast<uint64_t>(cli.GetInt("seed", 0, INT64_MAX)));
+  auto uniform = [&](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  };
+  auto next_action = [&](int k) {
+    if (source == "random") {
+      return Action{uniform(-limits.max_rotation_rad_s, limits.max_rotation_rad_s),
+                    uniform(-0.5, 1.0) * limits.max_translation_mm_s};
+    }
+    if (source == "wiggle") {  // the paper's rotate-back-and-forth while pushing
+      return Action{(k / 4) % 2 ? limits.max_rotation_rad_s : -limits.max_rotation_rad_s,
+                    0.5 * limits.max_translation_mm_s};
+    }
+    return script[k];
+  };
+
+  const std::filesystem::path out = cli.Get("out");
+  std::filesystem::create_directories(out);
+  std::ofstream csv(out / "steps.csv");
+  if (!csv) throw FileError((out / "steps.csv").string() + ": cannot write");
+  csv << "step,t_s,inserted_mm,rotation_rad,tip_x_mm,tip_y_mm,tip_z_mm,tip_branch,"
+         "max_contact_n,entangled\n";
+  cv::VideoWriter video;
+  std::unique_ptr<gw::sim::FluoroscopyRenderer> renderer;
+  if (cli.GetSwitch("video")) {
+    const auto& g = sim.carm().geometry();
+    video.open((out / "fluoro.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+               actor.task().control_frequency_hz(), cv::Size(g.width_px, g.height_px), false);
+    if (!video.isOpened()) throw FileError((out / "fluoro.avi").string() + ": cannot write");
+    renderer = std::make_unique<gw::sim::FluoroscopyRenderer>(vessel, sim.carm(),
+                                                              gw::sim::FluoroscopyOptions{});
+  }
+
+  std::vector<Eigen::Vector3d> tip_path = {sim.output().tip_mm};
+  int status = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_report = start;
+  cv::Mat frame;
+  for (int k = 0; k < steps; ++k) {
+    try {
+      sim.Step(next_action(k));
+    } catch (const gw::sim::SimulationError& e) {
+      spdlog::error("{}", e.what());
+      status = 1;
+      break;
+    }
+    const auto& o = sim.output();
+    csv << o.step << ',' << o.t_s << ',' << o.inserted_mm << ',' << o.rotation_rad << ','
+        << o.tip_mm.x() << ',' << o.tip_mm.y() << ',' << o.tip_mm.z() << ','
+        << vessel.branches()[o.tip_branch].name << ',' << o.max_contact_force_n << ','
+        << (o.signals.entangled ? 1 : 0) << '\n';
+    tip_path.push_back(o.tip_mm);
+    if (renderer) {
+      renderer->Render(o.shape_mm, sim.wire().outer_radius_mm, static_cast<uint64_t>(k), &frame);
+      video.write(frame);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_report > std::chrono::seconds(5) || k + 1 == steps) {
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      spdlog::info("step {}/{}: inserted {:.1f} mm, tip in {}, {:.0f} steps/s", k + 1, steps,
+                   o.inserted_mm, vessel.branches()[o.tip_branch].name, (k + 1) / elapsed);
+      last_report = now;
+    }
+  }
+  const cv::Mat picture =
+      gw::sim::DrawScene(vessel, sim.output().shape_mm, tip_path,
+                         vessel.name() + ", " + sim_config.wire().name() + ", step " +
+                             std::to_string(sim.output().step));
+  if (!cv::imwrite((out / "wire.png").string(), picture)) {
+    throw FileError((out / "wire.png").string() + ": cannot write");
+  }
+  spdlog::info("wrote {}", out.string());
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
+  cli.AllowPositional("run | export-vessel");
+  cli.AddFlag("vessel", "NAME|FILE", "porcine_liver_v1 or a centreline JSON file",
+              "porcine_liver_v1");
+  cli.AddFlag("wire", "NAME|FILE", "radifocus_m, steve_parity or a WireConfig text file",
+              "radifocus_m");
+  cli.AddFlag("actions", "FILE|random|wiggle", "action CSV or a built-in policy", "random");
+  cli.AddFlag("steps", "N", "control steps (default: all rows of an action CSV)", "300");
+  cli.AddFlag("seed", "S", "seed of the random policy", "1");
+  cli.AddFlag("out", "DIR|FILE", "output folder (run) or JSON file (export-vessel)", "gw-sim-out");
+  cli.AddSwitch("video", "also write a synthetic fluoroscopy video, DIR/fluoro.avi");
+  cli.AddFlag("config", "FILE", "actor config whose task and sim blocks are used",
+              gw::deploy::DefaultConfigPath("actor_worker"));
+  cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
+  try {
+    if (!cli.Parse(argc, argv)) {
+      std::cout << cli.Usage();
+      return 0;
+    }
+    gw::deploy::InitLogging("gw-sim", -1, cli.Get("log-level"));
+    if (cli.positional().size() != 1) throw UsageError("expected 'run' or 'export-vessel'");
+    const std::string command = cli.positional()[0];
+    if (command == "run") return Run(cli);
+    if (command == "export-vessel") {
+      const std::string name = cli.Get("vessel");
+      const gw::sim::VesselSpec spec = name == "porcine_liver_v1"
+                                           ? gw::sim::PorcineLiverV1()
+                                           : gw::sim::LoadVesselFile(name);
+      std::ofstream(cli.Get("out")) << gw::sim::VesselToJson(spec);
+      return 0;
+    }
+    throw UsageError("unknown command '" + command + "'");
+  } catch (const UsageError& e) {
+    std::cerr << "gw-sim: " << e.what() << "\n\n" << cli.Usage();
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "gw-sim: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,74 @@
+// gw-sim as a user runs it: an action script in, steps.csv and a picture out; bad input meets
+// an error naming the file and line.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/child_process.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace t = gw::testing;
+
+std::string GwSim() { return t::ExecutableDir() + "/gw-sim"; }
+
+TEST(GwSimCli, RunsAnActionScriptAndWritesStepsAndPicture) {
+  const std::string dir = t::MakeTempDir("gw_sim_cli");
+  {
+    std::ofstream csv(dir + "/actions.csv");
+    csv << "rotation_rad_s,translation_mm_s\n";
+    for (int k = 0; k < 20; ++k) csv << (k % 2 ? 1.0 : -1.0) << "," << 8.0 << "\n";
+  }
+  t::ChildProcess run({GwSim(), "run", "--actions", dir + "/actions.csv", "--out", dir + "/out",
+                       "--log-level", "warn"},
+                      dir + "/log.txt");
+  ASSERT_EQ(run.WaitExit(120s), 0) << run.Output();
+  std::ifstream steps(dir + "/out/steps.csv");
+  std::string header;
+  std::getline(steps, header);
+  EXPECT_EQ(header,
+            "step,t_s,inserted_mm,rotation_rad,tip_x_mm,tip_y_mm,tip_z_mm,tip_branch,"
+            "max_contact_n,entangled");
+  int rows = 0;
+  std::string line, last;
+  while (std::getline(steps, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, 20);
+  EXPECT_EQ(last.rfind("20,", 0), 0u) << last;
+  const cv::Mat picture = cv::imread(dir + "/out/wire.png");
+  ASSERT_FALSE(picture.empty());
+  EXPECT_GT(picture.cols, 200);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GwSimCli, BadActionFileNamesTheLine) {
+  const std::string dir = t::MakeTempDir("gw_sim_cli");
+  std::ofstream(dir + "/actions.csv") << "rotation_rad_s,translation_mm_s\n0.5,1\n1.0;2\n";
+  t::ChildProcess run({GwSim(), "run", "--actions", dir + "/actions.csv", "--out", dir + "/out"},
+                      dir + "/log.txt");
+  EXPECT_EQ(run.WaitExit(60s), 1);
+  EXPECT_NE(run.Output().find(dir + "/actions.csv:3: expected two numbers "
+                                    "'rotation_rad_s,translation_mm_s', got '1.0;2'"),
+            std::string::npos)
+      << run.Output();
+  std::ofstream(dir + "/header.csv") << "rot,trans\n0,1\n";
+  t::ChildProcess bad_header({GwSim(), "run", "--actions", dir + "/header.csv", "--out",
+                              dir + "/out"},
+                             dir + "/log2.txt");
+  EXPECT_EQ(bad_header.WaitExit(60s), 1);
+  EXPECT_NE(bad_header.Output().find("header.csv:1: the header must be"), std::string::npos);
+  t::ChildProcess unknown({GwSim(), "run", "--wire", "no_such_wire", "--out", dir + "/out"},
+                          dir + "/log3.txt");
+  EXPECT_EQ(unknown.WaitExit(60s), 1);
+  EXPECT_NE(unknown.Output().find("no_such_wire"), std::string::npos) << unknown.Output();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
