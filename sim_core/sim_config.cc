@@ -24,6 +24,9 @@ void CheckSimConfig(const gw::config::SimConfig& config, const std::string& pref
   checker.Expect(config.initial_inserted_length_mm() >= wire.tip_bend_length_mm() + 2.0,
                  prefix + "initial_inserted_length_mm",
                  "must hold the angled tip (tip_bend_length_mm + 2 mm) inside the vessel");
+  checker.Expect(config.imaging().source_to_isocenter_mm() < config.imaging().source_to_image_mm(),
+                 prefix + "imaging.source_to_isocenter_mm",
+                 "must be below imaging.source_to_image_mm (the patient is between them)");
   checker.Expect(config.max_inserted_length_mm() <= wire.total_length_mm(),
                  prefix + "max_inserted_length_mm", "must not exceed wire.total_length_mm");
 }

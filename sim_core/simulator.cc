@@ -17,14 +17,28 @@ constexpr int kMaxSubdivisions = 3;
 
 }  // namespace
 
+CArmGeometry CArmFromConfig(const gw::config::ImagingConfig& imaging, const VesselTree& vessel) {
+  CArmGeometry g;
+  g.source_to_image_mm = imaging.source_to_image_mm();
+  g.source_to_isocenter_mm = imaging.source_to_isocenter_mm();
+  g.pixel_pitch_mm = imaging.pixel_pitch_mm();
+  g.width_px = imaging.width_px();
+  g.height_px = imaging.height_px();
+  g.lao_deg = imaging.lao_deg();
+  Vec3 lo, hi;
+  vessel.Bounds(&lo, &hi);
+  g.isocenter_mm = 0.5 * (lo + hi);
+  return g;
+}
+
 Simulator::Simulator(const gw::config::SimConfig& config, const VesselTree& vessel,
-                     double control_period_s, ActionLimits limits, CArmGeometry carm)
+                     double control_period_s, ActionLimits limits)
     : config_(config),
       vessel_(vessel),
       // Enough wire for the longest insertion plus the two nodes on the introducer.
       wire_(BuildWireModel(config.wire(), config.max_inserted_length_mm() +
                                               3 * config.wire().shaft_edge_length_mm())),
-      carm_(carm),
+      carm_(CArmFromConfig(config.imaging(), vessel)),
       control_period_s_(control_period_s),
       limits_(limits) {
   const auto& st = config_.stepper();

@@ -27,6 +27,9 @@
 
 namespace gw::sim {
 
+// The C-arm geometry of an imaging config, centred on the vessel tree's bounding box.
+CArmGeometry CArmFromConfig(const gw::config::ImagingConfig& imaging, const VesselTree& vessel);
+
 class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -75,7 +78,7 @@ struct StepOutput {
 class Simulator {
  public:
   Simulator(const gw::config::SimConfig& config, const VesselTree& vessel,
-            double control_period_s, ActionLimits limits = {}, CArmGeometry carm = {});
+            double control_period_s, ActionLimits limits = {});
 
   // Back to the initial state: initial inserted length, base angle 0, at rest.
   void Reset();

@@ -173,6 +173,11 @@ int Run(const gw::deploy::CommandLine& cli) {
       last_report = now;
     }
   }
+  if (sim.clamped_actions() > 0) {
+    spdlog::warn("{} of {} actions were outside the limits (rotation +-{} rad/s, translation "
+                 "+-{} mm/s) or not finite, and were clamped", sim.clamped_actions(), steps,
+                 limits.max_rotation_rad_s, limits.max_translation_mm_s);
+  }
   const cv::Mat picture =
       gw::sim::DrawScene(vessel, sim.output().shape_mm, tip_path,
                          vessel.name() + ", " + sim_config.wire().name() + ", step " +

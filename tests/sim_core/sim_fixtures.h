@@ -96,6 +96,12 @@ inline gw::config::SimConfig DefaultSimConfig() {
   c.mutable_contact()->set_friction_smoothing_speed_mm_s(0.5);
   c.set_max_inserted_length_mm(400);
   c.set_initial_inserted_length_mm(10);
+  auto* imaging = c.mutable_imaging();
+  imaging->set_source_to_image_mm(1200);
+  imaging->set_source_to_isocenter_mm(800);
+  imaging->set_pixel_pitch_mm(0.3);
+  imaging->set_width_px(512);
+  imaging->set_height_px(512);
   return c;
 }
 
