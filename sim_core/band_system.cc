@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels for the fixed
 // 5 x 11 products below (-march=native on AVX-512 machines); the values are all written.
@@ -22,8 +24,12 @@ BandSystem::BandSystem(int max_dofs, LinearSolverKind solver)
       gradient_(max_dofs, 0.0) {}
 
 void BandSystem::Reset(int num_free, int num_total) {
+  if (num_total > max_dofs_ || num_free > num_total || num_free < 0) {
+    throw std::logic_error("BandSystem::Reset: " + std::to_string(num_free) + " free of " +
+                           std::to_string(num_total) + " DOFs, sized for " +
+                           std::to_string(max_dofs_));
+  }
   num_free_ = num_free;
-  num_total_ = num_total;
   std::fill(band_.begin(), band_.begin() + (kHalfBandwidth + 1) * num_free, 0.0);
   std::fill(gradient_.begin(), gradient_.begin() + num_total, 0.0);
   energy_ = 0;
@@ -135,18 +141,6 @@ bool BandSystem::Solve(std::vector<double>* dq) {
     if (solver_->Solve(n, kHalfBandwidth, matrix, rhs_.data(), dq->data())) return true;
   }
   return false;
-}
-
-double BandSystem::GradientNormFree() const {
-  double m = 0;
-  for (int i = 0; i < num_free_; ++i) m = std::max(m, std::abs(gradient_[i]));
-  return m;
-}
-
-double BandSystem::HessianAt(int row, int col) const {
-  if (row < col) std::swap(row, col);
-  if (row - col > kHalfBandwidth) return 0;
-  return band_[(row - col) + col * (kHalfBandwidth + 1)];
 }
 
 }  // namespace gw::sim

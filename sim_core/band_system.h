@@ -52,9 +52,6 @@ class BandSystem {
   double energy() const { return energy_; }
   const std::vector<double>& gradient() const { return gradient_; }  // full DOF range
   int num_free() const { return num_free_; }
-  double GradientNormFree() const;
-  // Hessian entry (row, col) of the free block, for tests.
-  double HessianAt(int row, int col) const;
 
  private:
   double& Band(int row, int col) { return band_[(row - col) + col * (kHalfBandwidth + 1)]; }
@@ -62,7 +59,6 @@ class BandSystem {
   void AddResidualFixed(const int* dofs, const double* jacobian, const double* residual);
   int max_dofs_;
   int num_free_ = 0;
-  int num_total_ = 0;
   std::vector<double> band_;     // LAPACK 'L' band storage, (kd+1) x num_free
   std::vector<double> shifted_;  // the band with a diagonal shift, for retries
   std::vector<double> rhs_;
