@@ -2,14 +2,15 @@
 //   Phi(q) = 1/2 |x - x_n - h v_n|^2_M / h^2 + alpha/(2h) |x - x_n|^2_M     (inertia, mass damping)
 //          + E_elastic(q) + beta/(2h) |J_n (q - q_n)|^2                     (stiffness damping)
 //          + E_contact(x) + D_friction(x)
-// over the free DOFs by Newton's method with a Gauss-Newton Hessian and backtracking line
-// search. J_n is the elastic residual Jacobian at the start of the sub-step, so the damping is
+// over the free DOFs by Newton's method with a Gauss-Newton Hessian (plus the lateral stiffness
+// of edges in tension) and a line search that interpolates the energy along the step; trial
+// energies transport the twist frames to the trial positions, so the energy searched is the
+// one whose gradient gave the direction. J_n is the elastic residual Jacobian at the start of the sub-step, so the damping is
 // Rayleigh's C = alpha M + beta K as BeamAdapter applies it (defaults 0.1 M + 0.2 K).
 // Contact: penalty 1/2 k g^2 on the signed gap g = lumen margin - contact radius (< 0 when
 // the wire presses into the wall), each node tested only against its tracked vessel segment
-// and its topological neighbours. Friction: smoothed Coulomb with the normal force and the
+// and the segments within two hops of it (VesselTree::QueryNear). Friction: smoothed Coulomb with the normal force and the
 // tangent plane lagged from the start of the sub-step (IPC, Li et al. 2020), mu = 0.1.
-// Twist reference frames are time-parallel transported after every accepted iterate.
 // All buffers are sized at construction; Substep() does not allocate.
 #pragma once
 
