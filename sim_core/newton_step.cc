@@ -349,8 +349,7 @@ void RodStepper::TransportFrames(const RodState& state) {
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 t0 = (x_trial_[i] - x_trial_[i - 1]).normalized();
     const Vec3 t1 = (x_trial_[i + 1] - x_trial_[i]).normalized();
-    ref_twist_trial_[i] =
-        SignedAngle(ParallelTransport(t0, t1, d1_trial_[i - 1]), d1_trial_[i], t1);
+    ref_twist_trial_[i] = ReferenceTwist(t0, t1, d1_trial_[i - 1], d1_trial_[i]);
   }
 }
 

@@ -51,6 +51,13 @@ inline double SignedAngle(const Vec3& u, const Vec3& v, const Vec3& axis) {
   return std::atan2(u.cross(v).dot(axis.normalized()), u.dot(v));
 }
 
+// Reference twist at the vertex between edges with unit tangents t0, t1: the angle about t1
+// from the previous edge's reference d1_prev, transported onto t1, to this edge's d1.
+inline double ReferenceTwist(const Vec3& t0, const Vec3& t1, const Vec3& d1_prev,
+                             const Vec3& d1) {
+  return SignedAngle(ParallelTransport(t0, t1, d1_prev), d1, t1);
+}
+
 // Material frame (m1, m2) of an edge with tangent t, reference d1 (⊥ t) and twist angle theta.
 inline void MaterialFrame(const Vec3& t, const Vec3& d1, double theta, Vec3* m1, Vec3* m2) {
   const Vec3 d2 = t.cross(d1);

@@ -181,8 +181,7 @@ void Simulator::UpdateActive(double inserted_from, double inserted_to) {
       const Vec3 t1 = (state_.x_mm[i + 1] - state_.x_mm[i]).normalized();
       Vec3 d = state_.d1[i] - state_.d1[i].dot(t1) * t1;
       state_.d1[i] = d.normalized();
-      state_.ref_twist_rad[i] =
-          SignedAngle(ParallelTransport(t0, t1, state_.d1[i - 1]), state_.d1[i], t1);
+      state_.ref_twist_rad[i] = ReferenceTwist(t0, t1, state_.d1[i - 1], state_.d1[i]);
     }
   }
   state_.num_active = n_new;

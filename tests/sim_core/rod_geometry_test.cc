@@ -27,7 +27,7 @@ void TransportFrames(const RodState& from, RodState* to) {
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 t0 = (to->x_mm[i] - to->x_mm[i - 1]).normalized();
     const Vec3 t1 = (to->x_mm[i + 1] - to->x_mm[i]).normalized();
-    to->ref_twist_rad[i] = SignedAngle(ParallelTransport(t0, t1, to->d1[i - 1]), to->d1[i], t1);
+    to->ref_twist_rad[i] = ReferenceTwist(t0, t1, to->d1[i - 1], to->d1[i]);
   }
 }
 
