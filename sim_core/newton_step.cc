@@ -486,16 +486,21 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
     const double f1 = y < eps ? 2 * y / eps - y * y / (eps * eps) : 1.0;
     state->friction_force_n[i] = p.friction_coefficient * lambda_n_[i] * f1;
   }
-  // Axial reaction at the base: the elastic + damping gradient on the Dirichlet DOFs.
-  Evaluate(Mode::kFull, p, external, *state, true);
+  state->time_s += h;
+  return true;
+}
+
+double RodStepper::BaseForce(const StepParameters& p, const ExternalForces& external,
+                             const RodState& state) {
+  // The elastic + damping gradient on the Dirichlet DOFs, at the state the last sub-step
+  // ended in (x_trial_ and the sub-step's start copies are still those of that sub-step).
+  const int n = state.num_active;
+  Evaluate(Mode::kFull, p, external, state, true);
   Vec3 reaction = Vec3::Zero();
   for (int node = n - 2; node < n; ++node) {
     for (int a = 0; a < 3; ++a) reaction[a] += system_.gradient()[4 * node + a];
   }
-  const Vec3 axis = (state->x_mm[n - 2] - state->x_mm[n - 1]).normalized();
-  state->base_force_n = reaction.dot(axis);
-  state->time_s += h;
-  return true;
+  return reaction.dot((state.x_mm[n - 2] - state.x_mm[n - 1]).normalized());
 }
 
 bool RodStepper::SolveStatic(const StepParameters& p, const ExternalForces& external,

@@ -57,6 +57,10 @@ class RodStepper {
   // produce a finite, energy-decreasing solution; the caller then sub-divides.
   bool Substep(const StepParameters& p, const DirichletTarget& target,
                const ExternalForces& external, RodState* state);
+  // Axial force the base exerts on the wire (push > 0) at the end of the last successful
+  // Substep(), which must be the stepper's most recent call: once per control step suffices.
+  double BaseForce(const StepParameters& p, const ExternalForces& external,
+                   const RodState& state);
   // Static equilibrium with the Dirichlet nodes where they are (inertia and damping off),
   // up to `iterations` Newton steps: for tests against closed forms.
   bool SolveStatic(const StepParameters& p, const ExternalForces& external, int iterations,

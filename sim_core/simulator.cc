@@ -243,6 +243,8 @@ const StepOutput& Simulator::Step(const Action& requested) {
                             std::to_string(1 << kMaxSubdivisions) + "x smaller sub-steps");
     }
   }
+  // params_.h_s is still the last (possibly sub-divided) sub-step's length here.
+  state_.base_force_n = stepper_->BaseForce(params_, external_, state_);
   params_.h_s = T / substeps;
   ++step_;
   const Segment& seg = vessel_.segments()[tip_segment_before];
