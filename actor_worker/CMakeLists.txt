@@ -1,6 +1,16 @@
-# actor_worker: the navigation task over an environment interface, policy inference, and the
-# actor process that streams episodes to the learner.
-add_library(actor_worker STATIC actor_worker_config.cc)
+# actor_worker: the navigation task over an environment interface (simulator now, testbench
+# later), the episode runner with exploration, and the in-process trainer; the actor process
+# that streams episodes to the learner over DDS builds on the same classes.
+add_library(actor_worker STATIC
+  actor_worker_config.cc
+  episode_runner.cc
+  local_trainer.cc
+  navigation_task.cc
+  sim_wire_environment.cc)
 target_include_directories(actor_worker PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(actor_worker PUBLIC sim_core idl_config)
+target_link_libraries(actor_worker PUBLIC sim_core learner idl_config deploy Threads::Threads)
 target_compile_options(actor_worker PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(gw-train-local tools/gw_train_local_main.cc)
+target_link_libraries(gw-train-local PRIVATE actor_worker)
+target_compile_options(gw-train-local PRIVATE ${GWNAV_WARNINGS})

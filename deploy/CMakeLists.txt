@@ -2,6 +2,7 @@
 # conventions every main follows (flags, config loading, log format, signals); the scripts
 # (setup.sh, test.sh) and the default configs live beside it.
 add_library(deploy STATIC
+  runtime/atomic_file.cc
   runtime/command_line.cc
   runtime/logging.cc
   runtime/process_config.cc

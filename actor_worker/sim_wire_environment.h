@@ -1,0 +1,38 @@
+// SimWireEnvironment: the simulator behind the WireEnvironment interface.
+#pragma once
+
+#include <memory>
+
+#include "actor_worker/wire_environment.h"
+#include "idl/config/sim.pb.h"
+#include "idl/config/task.pb.h"
+
+namespace gw::actor {
+
+class SimWireEnvironment : public WireEnvironment {
+ public:
+  // The vessel must outlive the environment.
+  SimWireEnvironment(const gw::config::SimConfig& sim, const gw::config::TaskConfig& task,
+                     const gw::sim::VesselTree& vessel);
+
+  const gw::sim::VesselTree& vessel() const override { return vessel_; }
+  Eigen::Vector2d ProjectToImage(const Eigen::Vector3d& p_world_mm) const override;
+  gw::sim::ActionLimits limits() const override { return limits_; }
+  double control_period_s() const override { return period_s_; }
+  const WireFrame& Reset() override;
+  const WireFrame& Step(const gw::sim::Action& action) override;
+
+  gw::sim::Simulator& simulator() { return *simulator_; }
+
+ private:
+  void Fill(const gw::sim::StepOutput& out);
+
+  const gw::sim::VesselTree& vessel_;
+  double period_s_;
+  gw::sim::ActionLimits limits_;
+  std::unique_ptr<gw::sim::Simulator> simulator_;
+  Eigen::Vector2d origin_;
+  WireFrame frame_;
+};
+
+}  // namespace gw::actor

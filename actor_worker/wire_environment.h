@@ -1,0 +1,39 @@
+// WireEnvironment: the guidewire as the navigation task sees it, whatever drives it: the
+// simulator now (sim_wire_environment.h), the testbench (tracker + manipulator) later.
+// A frame is what one control step produces: the tracking points on the image plane relative
+// to the insertion point (tip first, 1 mm apart), the tip in 3-D (the reward's achieved goal;
+// on the testbench its best estimate), the branch holding the tip, and the entanglement flag.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "sim_core/simulator.h"
+#include "sim_core/vessel_tree.h"
+
+namespace gw::actor {
+
+struct WireFrame {
+  double t_s = 0;                                  // time since the episode started
+  std::vector<Eigen::Vector2d> tracking_image_mm;  // (x, z) rel. insertion, tip first, 1 mm apart
+  Eigen::Vector3d tip_mm = Eigen::Vector3d::Zero();
+  int tip_branch = -1;
+  bool entangled = false;
+};
+
+class WireEnvironment {
+ public:
+  virtual ~WireEnvironment() = default;
+  virtual const gw::sim::VesselTree& vessel() const = 0;
+  // Image-plane (x, z) of a world point, relative to the insertion point (mm).
+  virtual Eigen::Vector2d ProjectToImage(const Eigen::Vector3d& p_world_mm) const = 0;
+  virtual gw::sim::ActionLimits limits() const = 0;
+  virtual double control_period_s() const = 0;
+  virtual const WireFrame& Reset() = 0;
+  // One control step with a physical action. Throws gw::sim::SimulationError if the backend
+  // cannot go on (the episode is then discarded).
+  virtual const WireFrame& Step(const gw::sim::Action& action) = 0;
+};
+
+}  // namespace gw::actor
