@@ -11,6 +11,11 @@ target_include_directories(gwnav_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gwnav_test_support PUBLIC idl)
 target_compile_options(gwnav_test_support PRIVATE ${GWNAV_WARNINGS})
 
+# Toy goal-reaching tasks for the learning tests.
+add_library(gwnav_learning_test_support STATIC support/point_mass_task.cc)
+target_link_libraries(gwnav_learning_test_support PUBLIC actor_worker)
+target_compile_options(gwnav_learning_test_support PRIVATE ${GWNAV_WARNINGS})
+
 set_property(GLOBAL PROPERTY GWNAV_NEXT_TEST_DOMAIN 10)
 
 # Hands out the next free test domain in `out_var`.
@@ -55,5 +60,7 @@ endfunction()
 add_subdirectory(idl)
 add_subdirectory(deploy)
 add_subdirectory(sim_core)
+add_subdirectory(learner)
+add_subdirectory(actor_worker)
 add_subdirectory(integration)
 add_subdirectory(bench)
