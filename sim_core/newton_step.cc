@@ -361,6 +361,7 @@ bool RodStepper::Minimise(const StepParameters& p, const ExternalForces& externa
   std::copy(state->x_mm.begin(), state->x_mm.begin() + n, x_trial_.begin());
   std::copy(state->theta_rad.begin(), state->theta_rad.begin() + n - 1, theta_trial_.begin());
   last_iterations_ = 0;
+  last_converged_ = false;
   for (int it = 0; it < iterations; ++it) {
     const double e0 = Evaluate(Mode::kFull, p, external, *state, with_dynamics);
     if (!std::isfinite(e0)) return false;
@@ -372,6 +373,9 @@ bool RodStepper::Minimise(const StepParameters& p, const ExternalForces& externa
     }
     if (!std::isfinite(step)) return false;
     ++last_iterations_;
+    // Converged enough to accept: the last Newton step is within 10x the tolerance (a
+    // jammed, unconverged state moves by ~0.1-1 mm per iteration).
+    last_converged_ = step < 10 * p.newton_step_tolerance;
     if (step < p.newton_step_tolerance) break;  // already converged
     std::copy(x_trial_.begin(), x_trial_.begin() + n, x_before_.begin());
     std::copy(theta_trial_.begin(), theta_trial_.begin() + n - 1, theta_before_.begin());
@@ -460,7 +464,9 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
   const bool ok = Minimise(p, external, true, p.max_newton_iterations, state);
   bool finite = ok;
   for (int i = 0; ok && i < n; ++i) finite = finite && state->x_mm[i].allFinite();
-  if (!finite) {
+  // Out of iterations short of the tolerance: a failure too when the caller can still
+  // sub-divide (a wire jammed in a loop otherwise keeps an unconverged, penetrating state).
+  if (!finite || (p.require_convergence && !last_converged_)) {
     std::copy(x_n_.begin(), x_n_.begin() + n, state->x_mm.begin());
     std::copy(theta_n_.begin(), theta_n_.begin() + n - 1, state->theta_rad.begin());
     std::copy(d1_n_.begin(), d1_n_.begin() + n - 1, state->d1.begin());

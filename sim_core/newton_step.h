@@ -31,6 +31,9 @@ struct StepParameters {
   double friction_coefficient = 0.1;
   double friction_smoothing_mm_s = 0.5;
   int max_newton_iterations = 8;
+  // Substep() fails (state unchanged) if Newton ends short of the tolerance, so the caller
+  // sub-divides; off, the last iterate is accepted when it is finite.
+  bool require_convergence = false;
   double newton_step_tolerance = 1e-4;  // mm and rad: stop when the update is smaller
   bool contact = true;                  // off for free-space tests
 };
@@ -111,6 +114,7 @@ class RodStepper {
   int num_damping_ = 0;
   double damping_weight_ = 0;
   int last_iterations_ = 0;
+  bool last_converged_ = false;
 };
 
 }  // namespace gw::sim

@@ -70,7 +70,8 @@ VesselSpec MakeLiverSpec(const LiverParameters& P) {
   // IVC: straight, from 110 mm below the trifurcation to 35 mm above (towards the heart).
   BranchSpec ivc = GrowVessel("vena_cava_inferior", "", false,
                               Vec3(0, 0, P.trifurcation_z_mm - 110.0), Vec3::UnitZ(),
-                              Vec3::UnitX(), 0.0, P.ivc_radius_mm, P.ivc_radius_mm * 0.95, 145.0);
+                              Vec3::UnitX(), 0.0, P.ivc_radius_mm, P.ivc_radius_mm * 0.95,
+                              110.0 + P.ivc_above_trifurcation_mm);
   spec.branches.push_back(ivc);
 
   for (const auto& v : P.veins) {

@@ -30,6 +30,7 @@ struct HepaticVeinParameters {
 
 struct LiverParameters {
   double ivc_radius_mm = 8.0;
+  double ivc_above_trifurcation_mm = 35.0;  // length of the IVC beyond the hepatic ostia
   double trifurcation_z_mm = 0.0;
   HepaticVeinParameters veins[3] = {
       {"vena_hepatica_dextra", 180.0, 55.0, 0.004, 7.0, 2.25, 95.0, 5},

@@ -195,6 +195,9 @@ bool Simulator::AdvanceSubstep(double h, double from, double to, double angle_to
   target.x_outer_mm = OnIntroducer(n - 1, to);
   target.x_inner_mm = OnIntroducer(n - 2, to);
   target.theta_rad = angle_to - angle_offset_;
+  // Until the last sub-division an unconverged Newton solve counts as a failure: hard steps
+  // (jams, loops) get shorter sub-steps instead of an inaccurate state.
+  params_.require_convergence = depth < kMaxSubdivisions;
   if (stepper_->Substep(params_, target, external_, &state_)) {
     state_.inserted_mm = to;
     state_.base_angle_rad = angle_to;

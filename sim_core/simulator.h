@@ -6,7 +6,7 @@
 // (newton_step.h). Insertion: material nodes emerge from a clamped introducer at the
 // insertion point; the two outermost nodes outside are Dirichlet conditions (position,
 // tangent, base twist = commanded rotation). Inserted length stays within
-// [min_inserted_mm, max_inserted_length_mm]. A sub-step that fails is split in two, up to
+// [min_inserted_mm, max_inserted_length_mm]. A sub-step that fails (or whose Newton solve does not converge) is split in two, up to
 // three times; after that Step() throws SimulationError and the state is the last good one.
 // Deterministic: the same config, vessel and actions give the same trajectory bit for bit.
 #pragma once

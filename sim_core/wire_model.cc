@@ -121,7 +121,7 @@ gw::config::WireConfig WirePreset(const std::string& name) {
     w.set_outer_diameter_mm(0.89);
     w.set_tip_length_mm(30);
     w.set_tip_angle_deg(45);
-    w.set_tip_bend_length_mm(5);
+    w.set_tip_bend_length_mm(20);
     w.set_shaft_bending_stiffness_n_mm2(150);
     w.set_tip_bending_stiffness_n_mm2(3);
     w.set_torsion_to_bending_ratio(0.75);

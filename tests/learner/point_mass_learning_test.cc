@@ -20,7 +20,7 @@ TEST(PointMassLearning, ReachesNinetyFivePercentSuccess) {
   o.make_environment = [](int) { return std::make_unique<gw::testing::PointMassTask>(); };
   o.action_low = gw::learner::VectorF::Constant(2, -1);
   o.action_high = gw::learner::VectorF::Constant(2, 1);
-  o.run_dir = gw::testing::MakeTempDir("point_mass");
+  o.run_dir = std::filesystem::path(gw::testing::MakeTempDir("point_mass"));
   o.stop_at_success_rate = 0.95;
   o.max_wall_s = 240;
   o.progress_period_s = 5;

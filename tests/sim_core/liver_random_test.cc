@@ -21,7 +21,10 @@ TEST(LiverRandom, TenThousandRandomStepsStayFiniteInsideAndConnected) {
   auto uniform = [&](double lo, double hi) {
     return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
   };
+  // Where each node starts: the segments of the placed wire (free nodes), the insertion
+  // segment for those still in the introducer.
   std::vector<int> previous(sim.wire().num_nodes(), liver.insertion_segment());
+  for (int i = 0; i < sim.state().num_active - 2; ++i) previous[i] = sim.state().segment[i];
   double worst_margin = 1e9;
   int worst_hops = 0;
   std::vector<int> branches_visited(liver.branches().size(), 0);

@@ -113,8 +113,8 @@ TEST(RodPhysics, RotatingTheAngledTipTowardsABranchThenPushingEntersIt) {
   const VesselTree y(testing::YBifurcation(40));
   for (const std::string branch : {"left", "right"}) {
     Simulator sim(config, y, kControlPeriodS);
-    // Advance to just below the bifurcation.
-    for (int k = 0; k < 25; ++k) sim.Step(Action{0, 10});
+    // Advance to just below the bifurcation: 43 mm inserted, as 10 mm at reset + 25 steps.
+    while (sim.state().inserted_mm < 43.0) sim.Step(Action{0, 10});
     const Vec3 want(branch == "left" ? -1.0 : 1.0, 0, 0);
     const Vec3 axis = -y.insertion().direction;
     const double needed = SignedAngle(TipLateral(sim), want, axis);

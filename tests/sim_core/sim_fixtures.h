@@ -95,7 +95,7 @@ inline gw::config::SimConfig DefaultSimConfig() {
   c.mutable_contact()->set_friction_coefficient(0.1);
   c.mutable_contact()->set_friction_smoothing_speed_mm_s(0.5);
   c.set_max_inserted_length_mm(400);
-  c.set_initial_inserted_length_mm(10);
+  c.set_initial_inserted_length_mm(25);  // holds the 20 mm angled tip
   auto* imaging = c.mutable_imaging();
   imaging->set_source_to_image_mm(1200);
   imaging->set_source_to_isocenter_mm(800);

@@ -1,0 +1,187 @@
+// Checkpoints: a round trip restores every piece of learner state; a run restored from a
+// checkpoint and fed the same episodes makes bit-identical updates to one that never stopped;
+// truncated, corrupt, foreign and mismatched files are refused with errors that say why.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "learner/checkpoint.h"
+#include "tests/learner/learner_test_config.h"
+#include "tests/support/child_process.h"
+
+namespace gw::learner {
+namespace {
+
+const EpisodeDims kDims{4, 2, 2, 2};
+
+Episode RandomEpisode(std::mt19937_64* rng, int transitions) {
+  std::uniform_real_distribution<float> u(-1, 1);
+  const auto fill = [&](int rows, int cols) {
+    MatrixF m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(*rng);
+    return m;
+  };
+  Episode e;
+  e.observations = fill(4, transitions + 1);
+  e.achieved_goals = fill(2, transitions + 1);
+  e.achieved_goal_inputs = e.achieved_goals;
+  e.actions = fill(2, transitions);
+  e.goal = fill(2, 1).col(0);
+  e.goal_input = e.goal;
+  return e;
+}
+
+gw::config::LearnerConfig Config() {
+  gw::config::LearnerConfig c = gw::testing::ToyLearnerConfig(20);
+  c.mutable_task()->set_success_radius_mm(0.2);
+  c.mutable_replay()->set_capacity(2000);
+  c.mutable_replay()->set_min_size_to_sample(50);
+  c.mutable_ddpg()->set_batch_size(32);
+  c.mutable_ddpg()->set_target_update_every_updates(3);
+  c.mutable_ddpg()->set_learning_rate_decay_per_update(0.999);
+  c.mutable_rate_limiter()->set_samples_per_insert(4);
+  c.mutable_rate_limiter()->set_error_buffer(1e6);
+  c.set_publish_weights_every_updates(5);
+  return c;
+}
+
+std::unique_ptr<Learner> MakeLearner() {
+  return std::make_unique<Learner>(Config(), kDims, VectorF::Constant(2, -3),
+                                   VectorF::Constant(2, 3));
+}
+
+void Feed(Learner* learner, std::mt19937_64* rng, int episodes, int updates) {
+  for (int i = 0; i < episodes; ++i) {
+    const Episode e = RandomEpisode(rng, 10 + i % 7);
+    ASSERT_TRUE(learner->AdmitInsert(e.transitions(), std::chrono::milliseconds(100)));
+    ASSERT_EQ(learner->Ingest(e), "");
+  }
+  for (int i = 0; i < updates; ++i) {
+    ASSERT_TRUE(learner->Update(std::chrono::milliseconds(100)).has_value()) << "update " << i;
+  }
+}
+
+TEST(Checkpoint, ResumeGivesExactlyTheUninterruptedUpdates) {
+  const std::filesystem::path dir(gw::testing::MakeTempDir("checkpoint"));
+  std::mt19937_64 data_rng(11);
+  auto original = MakeLearner();
+  Feed(original.get(), &data_rng, 12, 40);
+  checkpoint::Progress progress;
+  progress.set_training_episodes(12);
+  WriteCheckpointFile(CaptureCheckpoint(*original, progress, true), dir / "a.gwck");
+  std::mt19937_64 data_rng_copy = data_rng;
+
+  // Uninterrupted: more episodes and updates.
+  Feed(original.get(), &data_rng, 6, 60);
+
+  // Restored from the file into a fresh learner (other initial weights: seed differs).
+  gw::config::LearnerConfig other = Config();
+  other.set_seed(999);
+  Learner restored(other, kDims, VectorF::Constant(2, -3), VectorF::Constant(2, 3));
+  const checkpoint::Checkpoint c = ReadCheckpointFile(dir / "a.gwck");
+  EXPECT_EQ(c.progress().training_episodes(), 12);
+  RestoreCheckpoint(c, &restored);
+  Feed(&restored, &data_rng_copy, 6, 60);
+
+  EXPECT_EQ(restored.ddpg().actor().parameters(), original->ddpg().actor().parameters());
+  EXPECT_EQ(restored.ddpg().critic().parameters(), original->ddpg().critic().parameters());
+  EXPECT_EQ(restored.ddpg().actor_target().parameters(),
+            original->ddpg().actor_target().parameters());
+  EXPECT_EQ(restored.ddpg().critic_target().parameters(),
+            original->ddpg().critic_target().parameters());
+  EXPECT_EQ(restored.ddpg().critic_optimizer().state().second_moment,
+            original->ddpg().critic_optimizer().state().second_moment);
+  EXPECT_EQ(restored.ddpg().observation_normalizer().mean(),
+            original->ddpg().observation_normalizer().mean());
+  EXPECT_EQ(restored.counters().updates, 100);
+  EXPECT_EQ(restored.counters().policy_version, original->counters().policy_version);
+  EXPECT_EQ(restored.replay_transitions(), original->replay_transitions());
+  EXPECT_DOUBLE_EQ(restored.actor_learning_rate(), original->actor_learning_rate());
+}
+
+TEST(Checkpoint, WithoutReplayTheBufferStartsEmpty) {
+  const std::filesystem::path dir(gw::testing::MakeTempDir("checkpoint_noreplay"));
+  std::mt19937_64 rng(1);
+  auto a = MakeLearner();
+  Feed(a.get(), &rng, 8, 10);
+  WriteCheckpointFile(CaptureCheckpoint(*a, {}, false), dir / "b.gwck");
+  auto b = MakeLearner();
+  RestoreCheckpoint(ReadCheckpointFile(dir / "b.gwck"), b.get());
+  EXPECT_EQ(b->replay_transitions(), 0);
+  EXPECT_EQ(b->ddpg().actor().parameters(), a->ddpg().actor().parameters());
+}
+
+class BadCheckpoint : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(gw::testing::MakeTempDir("checkpoint_bad"));
+    std::mt19937_64 rng(1);
+    auto learner = MakeLearner();
+    Feed(learner.get(), &rng, 8, 10);
+    WriteCheckpointFile(CaptureCheckpoint(*learner, {}, true), dir_ / "good.gwck");
+    std::ifstream in(dir_ / "good.gwck", std::ios::binary);
+    bytes_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::string ErrorOf(const std::string& bytes) {
+    std::ofstream(dir_ / "bad.gwck", std::ios::binary) << bytes;
+    try {
+      ReadCheckpointFile(dir_ / "bad.gwck");
+    } catch (const CheckpointError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  std::filesystem::path dir_;
+  std::string bytes_;
+};
+
+TEST_F(BadCheckpoint, TruncatedIsRefused) {
+  EXPECT_NE(ErrorOf(bytes_.substr(0, bytes_.size() / 2)).find("truncated"), std::string::npos);
+  EXPECT_NE(ErrorOf(bytes_.substr(0, 10)).find("GWCK"), std::string::npos);
+}
+
+TEST_F(BadCheckpoint, CorruptIsRefused) {
+  std::string corrupt = bytes_;
+  corrupt[corrupt.size() / 2] ^= 0x40;
+  EXPECT_NE(ErrorOf(corrupt).find("CRC"), std::string::npos);
+}
+
+TEST_F(BadCheckpoint, ForeignFileIsRefused) {
+  EXPECT_NE(ErrorOf("not a checkpoint at all, just some text").find("GWCK"), std::string::npos);
+  EXPECT_THROW(ReadCheckpointFile(dir_ / "missing.gwck"), CheckpointError);
+}
+
+TEST_F(BadCheckpoint, OtherTaskDimensionsAreRefused) {
+  Learner wider(Config(), {6, 2, 2, 2}, VectorF::Constant(2, -3), VectorF::Constant(2, 3));
+  try {
+    RestoreCheckpoint(ReadCheckpointFile(dir_ / "good.gwck"), &wider);
+    FAIL() << "restored a checkpoint of other dimensions";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("dimensions"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CheckpointFiles, ListedNewestFirstAndPruned) {
+  const std::filesystem::path dir(gw::testing::MakeTempDir("checkpoint_files"));
+  std::mt19937_64 rng(1);
+  auto learner = MakeLearner();
+  Feed(learner.get(), &rng, 6, 0);
+  for (int64_t u : {5, 100, 20, 3000}) {
+    WriteCheckpointFile(CaptureCheckpoint(*learner, {}, false), CheckpointPath(dir, u));
+  }
+  PruneCheckpoints(dir, 2);
+  const auto left = ListCheckpoints(dir);
+  ASSERT_EQ(left.size(), 2u);
+  EXPECT_EQ(left[0], CheckpointPath(dir, 3000));
+  EXPECT_EQ(left[1], CheckpointPath(dir, 100));
+  // No temporary file is left behind by the atomic writes.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "checkpoints")) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 2);
+}
+
+}  // namespace
+}  // namespace gw::learner
