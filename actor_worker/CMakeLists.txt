@@ -4,6 +4,7 @@
 add_library(actor_worker STATIC
   actor_worker_config.cc
   episode_runner.cc
+  evaluation_report.cc
   local_trainer.cc
   navigation_task.cc
   sim_wire_environment.cc)
@@ -14,3 +15,7 @@ target_compile_options(actor_worker PRIVATE ${GWNAV_WARNINGS})
 add_executable(gw-train-local tools/gw_train_local_main.cc)
 target_link_libraries(gw-train-local PRIVATE actor_worker)
 target_compile_options(gw-train-local PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(gw-eval tools/gw_eval_main.cc)
+target_link_libraries(gw-eval PRIVATE actor_worker)
+target_compile_options(gw-eval PRIVATE ${GWNAV_WARNINGS})

@@ -56,6 +56,8 @@ class NavigationTask : public GoalEnvironment {
   std::pair<Eigen::Vector3d, int> DrawTarget(std::mt19937_64* rng) const;
 
   const WireFrame& frame() const { return *frame_; }
+  const gw::sim::VesselTree& vessel() const { return wire_->vessel(); }
+  double control_period_s() const { return wire_->control_period_s(); }
   int target_branch() const { return target_branch_; }
   const Eigen::Vector3d& target_mm() const { return target_mm_; }
   int steps() const { return steps_; }

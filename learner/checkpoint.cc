@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <google/protobuf/text_format.h>
+
 #include "deploy/runtime/atomic_file.h"
 #include "idl/dds/crc32.h"
 
@@ -188,7 +190,10 @@ ck::Checkpoint CaptureCheckpoint(Learner& learner, const ck::Progress& progress,
   c.set_learner_rng(rng.str());
   *c.mutable_progress() = progress;
   std::string config_text;
-  c.set_effective_config(learner.config().ShortDebugString());
+  google::protobuf::TextFormat::PrintToString(learner.config(), &config_text);
+  c.set_effective_config(config_text);
+  c.set_action_low(Bytes(learner.action_low().data(), learner.action_low().size()));
+  c.set_action_high(Bytes(learner.action_high().data(), learner.action_high().size()));
   return c;
 }
 
@@ -232,6 +237,55 @@ void RestoreCheckpoint(const ck::Checkpoint& c, Learner* learner) {
   counters.ingested_transitions = c.ingested_transitions();
   counters.rejected_episodes = c.rejected_episodes();
   learner->RestoreCounters(counters);
+}
+
+PolicySnapshot PolicyFromCheckpoint(const ck::Checkpoint& c) {
+  if (c.format() != kFormat) {
+    throw CheckpointError("checkpoint: format '" + c.format() + "', expected '" + kFormat + "'");
+  }
+  gw::config::LearnerConfig config;
+  if (!google::protobuf::TextFormat::ParseFromString(c.effective_config(), &config)) {
+    throw CheckpointError("checkpoint: its effective config does not parse");
+  }
+  const std::vector<int> widths(c.actor().widths().begin(), c.actor().widths().end());
+  if (widths.size() < 2 || !c.actor().tanh_output() ||
+      widths.front() != c.observation_dim() + c.goal_input_dim() ||
+      widths.back() != c.action_dim()) {
+    throw CheckpointError("checkpoint: the actor's shape does not match its task dimensions");
+  }
+  MlpShape shape{widths.front(), std::vector<int>(widths.begin() + 1, widths.end() - 1),
+                 widths.back(), OutputActivation::kTanh};
+  std::mt19937_64 unused(0);
+  Mlp actor(shape, &unused);
+  LoadNetwork(c.actor(), &actor, "actor");
+  const double clip = config.normalizer().clip(), eps = config.normalizer().epsilon();
+  RunningNormalizer obs(c.observation_dim(), clip, eps), goal(c.goal_input_dim(), clip, eps);
+  LoadNormalizer(c.observation_normalizer(), &obs, "observation normaliser");
+  LoadNormalizer(c.goal_normalizer(), &goal, "goal normaliser");
+  PolicySnapshot s;
+  s.version = c.policy_version();
+  s.learner_updates = c.updates();
+  s.actor_shape = shape;
+  s.actor_parameters = actor.parameters();
+  s.observation_mean = obs.mean();
+  s.observation_std = obs.std();
+  s.goal_mean = goal.mean();
+  s.goal_std = goal.std();
+  s.clip = static_cast<float>(clip);
+  s.action_low = VectorF(c.action_dim());
+  s.action_high = VectorF(c.action_dim());
+  if (c.action_low().empty() && c.action_dim() == 2) {
+    // Checkpoints before the limits were stored: the navigation task's symmetric limits.
+    s.action_low << -static_cast<float>(config.task().max_rotation_speed_rad_s()),
+        -static_cast<float>(config.task().max_translation_speed_mm_s());
+    s.action_high = -s.action_low;
+  } else {
+    FromBytes(c.action_low(), c.action_dim(), s.action_low.data(), "action_low");
+    FromBytes(c.action_high(), c.action_dim(), s.action_high.data(), "action_high");
+  }
+  const std::string error = CheckSnapshot(s);
+  if (!error.empty()) throw CheckpointError("checkpoint: its policy is inconsistent: " + error);
+  return s;
 }
 
 void WriteCheckpointFile(const ck::Checkpoint& c, const std::filesystem::path& path) {

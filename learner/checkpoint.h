@@ -29,6 +29,10 @@ checkpoint::Checkpoint CaptureCheckpoint(Learner& learner, const checkpoint::Pro
 // Restores a learner built from the same config and dimensions. Throws CheckpointError.
 void RestoreCheckpoint(const checkpoint::Checkpoint& checkpoint, Learner* learner);
 
+// The actor of a checkpoint as a policy (its normalisers, the clip and the action limits of
+// the config it was trained with), without building a learner. Throws CheckpointError.
+PolicySnapshot PolicyFromCheckpoint(const checkpoint::Checkpoint& checkpoint);
+
 void WriteCheckpointFile(const checkpoint::Checkpoint& checkpoint,
                          const std::filesystem::path& path);
 checkpoint::Checkpoint ReadCheckpointFile(const std::filesystem::path& path);

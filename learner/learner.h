@@ -41,6 +41,8 @@ class Learner {
 
   const gw::config::LearnerConfig& config() const { return config_; }
   const EpisodeDims& dims() const { return dims_; }
+  const VectorF& action_low() const { return action_low_; }
+  const VectorF& action_high() const { return action_high_; }
 
   // Producers: wait until an episode of n transitions may be handed over. False on timeout or
   // after Cancel().

@@ -22,7 +22,8 @@ struct View {
 };
 
 void DrawView(const View& view, const VesselTree& vessel, const std::vector<Vec3>& wire,
-              const std::vector<Vec3>& path, cv::Mat* image) {
+              const std::vector<ScenePath>& paths, const std::vector<SceneMarker>& markers,
+              cv::Mat* image) {
   // Lumen: a light fill with a darker outline, drawn as the union of its tubes.
   for (int pass = 0; pass < 2; ++pass) {
     for (const Segment& s : vessel.segments()) {
@@ -35,9 +36,14 @@ void DrawView(const View& view, const VesselTree& vessel, const std::vector<Vec3
       cv::line(*image, view.Map(s.a_mm), view.Map(s.b_mm), colour, thickness, cv::LINE_AA, 4);
     }
   }
-  for (size_t k = 0; k + 1 < path.size(); ++k) {
-    cv::line(*image, view.Map(path[k]), view.Map(path[k + 1]), cv::Scalar(200, 120, 30), 1,
-             cv::LINE_AA, 4);
+  for (const ScenePath& path : paths) {
+    for (size_t k = 0; k + 1 < path.points_mm.size(); ++k) {
+      cv::line(*image, view.Map(path.points_mm[k]), view.Map(path.points_mm[k + 1]), path.bgr,
+               path.thickness_px, cv::LINE_AA, 4);
+    }
+  }
+  for (const SceneMarker& m : markers) {
+    cv::circle(*image, view.Map(m.p_mm), 2 * 16, m.bgr, 1, cv::LINE_AA, 4);
   }
   for (size_t k = 0; k + 1 < wire.size(); ++k) {
     cv::line(*image, view.Map(wire[k]), view.Map(wire[k + 1]), cv::Scalar(30, 30, 200), 2,
@@ -55,6 +61,12 @@ void DrawView(const View& view, const VesselTree& vessel, const std::vector<Vec3
 cv::Mat DrawScene(const VesselTree& vessel, const std::vector<Vec3>& wire_mm,
                   const std::vector<Vec3>& tip_path_mm, const std::string& title,
                   ScenePictureOptions options) {
+  return DrawScene(vessel, wire_mm, {ScenePath{tip_path_mm}}, {}, title, options);
+}
+
+cv::Mat DrawScene(const VesselTree& vessel, const std::vector<Vec3>& wire_mm,
+                  const std::vector<ScenePath>& paths, const std::vector<SceneMarker>& markers,
+                  const std::string& title, ScenePictureOptions options) {
   Vec3 lo, hi;
   vessel.Bounds(&lo, &hi);
   const double s = options.pixels_per_mm;
@@ -65,8 +77,8 @@ cv::Mat DrawScene(const VesselTree& vessel, const std::vector<Vec3>& wire_mm,
   cv::Mat image(height, width_front + width_side, CV_8UC3, cv::Scalar(255, 255, 255));
   const View front{0, lo, hi, s, m, 0, height};
   const View side{1, lo, hi, s, m, width_front, height};
-  DrawView(front, vessel, wire_mm, tip_path_mm, &image);
-  DrawView(side, vessel, wire_mm, tip_path_mm, &image);
+  DrawView(front, vessel, wire_mm, paths, markers, &image);
+  DrawView(side, vessel, wire_mm, paths, markers, &image);
   cv::line(image, cv::Point(width_front, 0), cv::Point(width_front, height),
            cv::Scalar(180, 180, 180), 1);
   cv::putText(image, title, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,

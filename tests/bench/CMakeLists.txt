@@ -7,3 +7,7 @@ target_compile_options(wire_bench PRIVATE ${GWNAV_WARNINGS})
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE sim_core deploy)
 target_compile_options(sim_bench PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(learner_bench learner_bench.cc)
+target_link_libraries(learner_bench PRIVATE learner deploy)
+target_compile_options(learner_bench PRIVATE ${GWNAV_WARNINGS})

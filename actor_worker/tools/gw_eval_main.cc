@@ -1,0 +1,107 @@
+// gw-eval: the evaluation report of a trained policy (actor_worker/evaluation_report.h):
+// N noise-free episodes per main branch of the vessel tree; prints the per-branch table (like
+// the paper's Table 1) and writes it as CSV, with a picture of the tip trajectories (like its
+// Fig. 5).
+//
+//   gw-eval --run-dir DIR [--checkpoint FILE] [--targets-per-branch N] [--out DIR]
+//           [--actor-config FILE] [--seed S]
+// The policy is the newest checkpoint of the run (or --checkpoint); task and simulator come
+// from the actor config (default: the built-in one). Exit codes: 0 done, 1 error, 2 usage.
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "actor_worker/actor_worker_config.h"
+#include "actor_worker/evaluation_report.h"
+#include "deploy/runtime/command_line.h"
+#include "deploy/runtime/logging.h"
+#include "deploy/runtime/process_config.h"
+#include "idl/config/actor_worker.pb.h"
+#include "idl/config/config_loader.h"
+#include "learner/checkpoint.h"
+#include "sim_core/vessel_file.h"
+
+namespace {
+
+using gw::deploy::UsageError;
+
+int Run(const gw::deploy::CommandLine& cli) {
+  std::filesystem::path checkpoint_path;
+  if (cli.IsSet("checkpoint")) {
+    checkpoint_path = cli.Get("checkpoint");
+  } else {
+    if (!cli.IsSet("run-dir")) throw UsageError("give --run-dir or --checkpoint");
+    const auto all = gw::learner::ListCheckpoints(cli.Get("run-dir"));
+    if (all.empty()) throw UsageError(cli.Get("run-dir") + " holds no checkpoint");
+    checkpoint_path = all.front();
+  }
+  const std::filesystem::path out =
+      cli.IsSet("out") ? std::filesystem::path(cli.Get("out"))
+                       : (cli.IsSet("run-dir") ? std::filesystem::path(cli.Get("run-dir")) / "eval"
+                                               : std::filesystem::path("gw-eval-out"));
+  std::filesystem::create_directories(out);
+  const gw::learner::PolicySnapshot snapshot =
+      gw::learner::PolicyFromCheckpoint(gw::learner::ReadCheckpointFile(checkpoint_path));
+  gw::config::ActorWorkerConfig actor;
+  gw::config::LoadConfigFile(cli.Get("actor-config"), &actor, [&](gw::config::ConfigChecker& c) {
+    gw::actor::CheckActorWorkerConfig(actor, c);
+  });
+  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(actor.task().vessel());
+  auto task = gw::actor::MakeSimNavigationTask(actor.task(), actor.sim(), vessel, actor.seed());
+  if (!(task->dims().observation == snapshot.observation_dim() &&
+        task->dims().goal_input == snapshot.goal_dim())) {
+    throw UsageError("the policy of " + checkpoint_path.string() +
+                     " was trained on another observation layout than this actor config's");
+  }
+  gw::learner::Policy policy(snapshot);
+  const int per_branch = static_cast<int>(cli.GetInt("targets-per-branch", 1, 100000));
+  spdlog::info("evaluating policy v{} ({}) on {}: {} targets per main branch", snapshot.version,
+               checkpoint_path.filename().string(), vessel.name(), per_branch);
+  auto last = std::chrono::steady_clock::now();
+  const gw::actor::EvaluationReport report = gw::actor::EvaluatePolicy(
+      task.get(), &policy, per_branch, static_cast<uint64_t>(cli.GetInt("seed", 0, INT64_MAX)),
+      [&](int done, int total) {
+        const auto now = std::chrono::steady_clock::now();
+        if (done == total || now - last > std::chrono::seconds(5)) {
+          spdlog::info("{}/{} episodes", done, total);
+          last = now;
+        }
+      });
+  std::cout << gw::actor::FormatReportTable(report);
+  gw::actor::WriteReportCsv(report, out / "evaluation.csv");
+  gw::actor::DrawReportTrajectories(report, vessel, out / "trajectories.png");
+  spdlog::info("wrote {} and {}", (out / "evaluation.csv").string(),
+               (out / "trajectories.png").string());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gw::deploy::CommandLine cli("gw-eval", "Evaluates a trained policy per main branch.");
+  cli.AddFlag("run-dir", "DIR", "run directory whose newest checkpoint is evaluated", "");
+  cli.AddFlag("checkpoint", "FILE", "a checkpoint file instead", "");
+  cli.AddFlag("actor-config", "FILE", "actor config: task and simulator",
+              gw::deploy::DefaultConfigPath("actor_worker"));
+  cli.AddFlag("targets-per-branch", "N", "noise-free episodes per main branch", "50");
+  cli.AddFlag("seed", "S", "seed of the targets", "2022");
+  cli.AddFlag("out", "DIR", "output folder (default RUN_DIR/eval)", "");
+  cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
+  try {
+    if (!cli.Parse(argc, argv)) {
+      std::cout << cli.Usage();
+      return 0;
+    }
+    gw::deploy::InitLogging("gw-eval", -1, cli.Get("log-level"));
+    return Run(cli);
+  } catch (const UsageError& e) {
+    std::cerr << "gw-eval: " << e.what() << "\n\n" << cli.Usage();
+    return 2;
+  } catch (const gw::config::ConfigError& e) {
+    std::cerr << "gw-eval: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "gw-eval: " << e.what() << "\n";
+    return 1;
+  }
+}

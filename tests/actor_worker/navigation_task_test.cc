@@ -1,0 +1,209 @@
+// NavigationTask against a scripted wire (exact frames, so every number is known): observation
+// layout and normalisation, the tracking delay's interpolation, success, and the outcome
+// classes; target sampling on the navigable centrelines.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "actor_worker/navigation_task.h"
+#include "tests/learner/learner_test_config.h"
+#include "tests/sim_core/sim_fixtures.h"
+
+namespace gw::actor {
+namespace {
+
+using gw::learner::EpisodeOutcome;
+using gw::learner::VectorF;
+
+// Image plane = world (x, z) relative to the insertion point; the tip moves along +z by the
+// translation command each step, the tracking points trail below it every 1 mm.
+class ScriptedWire : public WireEnvironment {
+ public:
+  explicit ScriptedWire(const gw::sim::VesselTree& vessel) : vessel_(vessel) {}
+  const gw::sim::VesselTree& vessel() const override { return vessel_; }
+  Eigen::Vector2d ProjectToImage(const Eigen::Vector3d& p) const override {
+    const Eigen::Vector3d& ins = vessel_.insertion().point_mm;
+    return {p.x() - ins.x(), p.z() - ins.z()};
+  }
+  gw::sim::ActionLimits limits() const override { return {6.28, 10.0}; }
+  double control_period_s() const override { return 0.1; }
+  const WireFrame& Reset() override {
+    tip_ = vessel_.insertion().point_mm + Eigen::Vector3d(0, 0, 10);
+    frame_.t_s = 0;
+    Fill();
+    return frame_;
+  }
+  const WireFrame& Step(const gw::sim::Action& a) override {
+    tip_.z() += a.translation_mm_s * 0.1;
+    tip_.x() += a.rotation_rad_s * 0.1;  // a lateral move, to see the action in the image
+    frame_.t_s += 0.1;
+    Fill();
+    return frame_;
+  }
+  int branch = 0;
+  bool entangled = false;
+
+ private:
+  void Fill() {
+    frame_.tracking_image_mm.clear();
+    for (int k = 0; k < 8; ++k) {
+      frame_.tracking_image_mm.push_back(ProjectToImage(tip_ - Eigen::Vector3d(0, 0, k)));
+    }
+    frame_.tip_mm = tip_;
+    frame_.tip_branch = branch;
+    frame_.entangled = entangled;
+  }
+  const gw::sim::VesselTree& vessel_;
+  Eigen::Vector3d tip_ = Eigen::Vector3d::Zero();
+  WireFrame frame_;
+};
+
+gw::config::TaskConfig Task(bool delay) {
+  gw::config::TaskConfig t = gw::testing::DefaultLearnerConfig().task();
+  t.mutable_tracking_delay()->set_enabled(delay);
+  return t;
+}
+
+class NavigationTaskTest : public ::testing::Test {
+ protected:
+  gw::sim::VesselTree vessel_{gw::sim::testing::YBifurcation(40)};
+  ScriptedWire wire_{vessel_};
+};
+
+TEST_F(NavigationTaskTest, ObservationLayoutAndNormalisation) {
+  NavigationTask task(Task(false), &wire_, 1);
+  const gw::learner::EpisodeDims d = task.dims();
+  EXPECT_EQ(d.observation, 3 * 5 * 2 + 2 * 2);
+  EXPECT_EQ(d.goal_input, 2);
+  EXPECT_EQ(d.goal, 3);
+  EXPECT_EQ(d.action, 2);
+  // The projected extent of the tree maps to [-1, 1] on both axes.
+  gw::sim::Vec3 lo, hi;
+  vessel_.Bounds(&lo, &hi);
+  const Eigen::Vector2d a = task.NormalizeImage(wire_.ProjectToImage(lo));
+  const Eigen::Vector2d b = task.NormalizeImage(wire_.ProjectToImage(hi));
+  EXPECT_NEAR(a.x(), -1, 1e-9);
+  EXPECT_NEAR(a.y(), -1, 1e-9);
+  EXPECT_NEAR(b.x(), 1, 1e-9);
+  EXPECT_NEAR(b.y(), 1, 1e-9);
+
+  const Eigen::Vector3d target = vessel_.PointAlong(1, 40);
+  GoalStep s = task.ResetWithTarget(target, 1);
+  EXPECT_EQ(task.goal(), target.cast<float>());
+  EXPECT_TRUE(task.goal_input().isApprox(
+      task.NormalizeImage(wire_.ProjectToImage(target)).cast<float>()));
+  VectorF action(2);
+  action << 0.5f, 1.0f;
+  s = task.Step(action);
+  const VectorF& o = *s.observation;
+  ASSERT_EQ(o.size(), d.observation);
+  // Newest frame first: point k of this step is the tip minus k mm along z.
+  const Eigen::Vector3d tip = task.frame().tip_mm;
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Vector2d expected =
+        task.NormalizeImage(wire_.ProjectToImage(tip - Eigen::Vector3d(0, 0, k)));
+    EXPECT_NEAR(o[2 * k], expected.x(), 1e-6);
+    EXPECT_NEAR(o[2 * k + 1], expected.y(), 1e-6);
+  }
+  // The step before (the reset frame) follows; then the actions, newest first.
+  const Eigen::Vector2d reset_tip = task.NormalizeImage(
+      wire_.ProjectToImage(vessel_.insertion().point_mm + Eigen::Vector3d(0, 0, 10)));
+  EXPECT_NEAR(o[10], reset_tip.x(), 1e-6);
+  EXPECT_NEAR(o[11], reset_tip.y(), 1e-6);
+  EXPECT_EQ(o[30], 0.5f);
+  EXPECT_EQ(o[31], 1.0f);
+  EXPECT_EQ(o[32], 0.0f);
+  EXPECT_EQ(o[33], 0.0f);
+  EXPECT_EQ(*s.achieved_goal, tip.cast<float>());
+}
+
+TEST_F(NavigationTaskTest, TrackingDelayInterpolatesBetweenFrames) {
+  gw::config::TaskConfig t = Task(true);
+  t.mutable_tracking_delay()->set_mean_s(0.05);  // half a 0.1 s step
+  t.mutable_tracking_delay()->set_variance_s2(0);
+  NavigationTask task(t, &wire_, 1);
+  task.ResetWithTarget(vessel_.PointAlong(1, 60), 1);
+  VectorF push(2);
+  push << 0.0f, 1.0f;  // 1 mm per step along z
+  task.Step(push);
+  const GoalStep s = task.Step(push);
+  // Observed tip: midway between the last two frames, 0.5 mm below the true tip.
+  const Eigen::Vector3d tip = task.frame().tip_mm;
+  const Eigen::Vector2d expected =
+      task.NormalizeImage(wire_.ProjectToImage(tip - Eigen::Vector3d(0, 0, 0.5)));
+  EXPECT_NEAR((*s.observation)[1], expected.y(), 1e-6);
+  // The reward uses the true tip, not the delayed one.
+  EXPECT_EQ(*s.achieved_goal, tip.cast<float>());
+}
+
+TEST_F(NavigationTaskTest, SuccessWithinTheRadiusEndsTheEpisode) {
+  NavigationTask task(Task(false), &wire_, 1);
+  const Eigen::Vector3d start = vessel_.insertion().point_mm + Eigen::Vector3d(0, 0, 10);
+  task.ResetWithTarget(start + Eigen::Vector3d(0, 0, 16), 0);
+  VectorF push(2);
+  push << 0.0f, 1.0f;
+  GoalStep s = task.Step(push);  // 1 mm: 15 mm away, not within
+  EXPECT_FALSE(s.reached);
+  EXPECT_FALSE(s.done);
+  s = task.Step(push);  // 14 mm
+  EXPECT_TRUE(s.reached);
+  EXPECT_TRUE(s.done);
+  EXPECT_EQ(task.outcome(), EpisodeOutcome::kSuccess);
+  EXPECT_EQ(task.reward().Reward(s.reached), 0.0f);
+  EXPECT_EQ(task.reward().Reward(false), -1.0f);
+}
+
+TEST_F(NavigationTaskTest, OutcomeClassesAtTheStepLimit) {
+  gw::config::TaskConfig t = Task(false);
+  t.set_max_episode_steps(5);
+  NavigationTask task(t, &wire_, 1);
+  const int left = 1, right = 2, trunk = 0;
+  VectorF still = VectorF::Zero(2);
+  const auto run = [&](int tip_branch, bool entangled, int target_branch) {
+    wire_.branch = tip_branch;
+    wire_.entangled = false;
+    task.ResetWithTarget(vessel_.PointAlong(target_branch, 70), target_branch);
+    GoalStep s;
+    for (int k = 0; k < 5; ++k) {
+      wire_.entangled = entangled && k == 2;  // once is enough
+      s = task.Step(still);
+    }
+    EXPECT_TRUE(s.done);
+    return task.outcome();
+  };
+  EXPECT_EQ(run(right, false, left), EpisodeOutcome::kWrongBranch);
+  EXPECT_EQ(run(trunk, false, left), EpisodeOutcome::kTimeout);  // the trunk leads there
+  EXPECT_EQ(run(left, false, left), EpisodeOutcome::kTimeout);
+  EXPECT_EQ(run(right, true, left), EpisodeOutcome::kEntanglement);
+}
+
+TEST_F(NavigationTaskTest, TargetsLieOnNavigableCentrelines) {
+  gw::sim::VesselSpec spec = gw::sim::testing::YBifurcation(40);
+  spec.branches[2].navigable = false;  // "right"
+  const gw::sim::VesselTree vessel(spec);
+  ScriptedWire wire(vessel);
+  NavigationTask task(Task(false), &wire, 1);
+  std::mt19937_64 rng(3);
+  std::map<int, int> hits;
+  for (int i = 0; i < 3000; ++i) {
+    const auto [p, branch] = task.DrawTarget(&rng);
+    ASSERT_NE(branch, 2);
+    ++hits[branch];
+    // On the centreline: the axis of its own branch passes through it.
+    EXPECT_GT(vessel.QueryGlobal(p).margin_mm, vessel.branches()[branch].radii_mm[0] - 1e-6);
+  }
+  // Proportional to length: trunk 60 mm, left 80 mm.
+  EXPECT_NEAR(static_cast<double>(hits[1]) / 3000, 80.0 / 140.0, 0.03);
+  EXPECT_THROW(
+      {
+        gw::sim::VesselSpec none = gw::sim::testing::YBifurcation(40);
+        for (auto& b : none.branches) b.navigable = false;
+        const gw::sim::VesselTree v(none);
+        ScriptedWire w(v);
+        NavigationTask bad(Task(false), &w, 1);
+      },
+      std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gw::actor
