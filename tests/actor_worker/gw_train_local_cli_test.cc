@@ -1,0 +1,138 @@
+// gw-train-local and gw-eval as a user runs them, on the liver model with short episodes:
+// train, Ctrl-C (a final checkpoint, exit 0), --resume (continues from that checkpoint, the CSV
+// files grow, evaluation rounds continue), then gw-eval on the run; bad input meets clear
+// errors.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+
+#include "idl/config/actor_worker.pb.h"
+#include "idl/config/config_loader.h"
+#include "idl/config/learner.pb.h"
+#include "learner/checkpoint.h"
+#include "tests/support/child_process.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace t = gw::testing;
+namespace fs = std::filesystem;
+
+std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + name; }
+std::string Source(const std::string& rel) {
+  const char* s = std::getenv("GWNAV_SOURCE_DIR");
+  return std::string(s ? s : ".") + "/" + rel;
+}
+
+int Lines(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+class TrainLocalCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = t::MakeTempDir("gw_train_local");
+    gw::config::LearnerConfig learner;
+    gw::config::LoadConfigFile(Source("deploy/config/learner.pbtxt"), &learner);
+    gw::config::ActorWorkerConfig actor;
+    gw::config::LoadConfigFile(Source("deploy/config/actor_worker.pbtxt"), &actor);
+    for (gw::config::TaskConfig* task : {learner.mutable_task(), actor.mutable_task()}) {
+      task->set_max_episode_steps(15);
+    }
+    learner.mutable_replay()->set_capacity(20000);
+    learner.mutable_replay()->set_min_size_to_sample(100);
+    learner.mutable_evaluation()->set_every_training_episodes(8);
+    learner.mutable_evaluation()->set_episodes(3);
+    learner.mutable_checkpoint()->set_every_s(2);
+    std::ofstream(dir_ + "/learner.pbtxt") << gw::config::ConfigToText(learner);
+    std::ofstream(dir_ + "/actor.pbtxt") << gw::config::ConfigToText(actor);
+    actor.mutable_task()->set_max_episode_steps(16);
+    std::ofstream(dir_ + "/other_actor.pbtxt") << gw::config::ConfigToText(actor);
+  }
+  std::vector<std::string> Train(std::vector<std::string> extra) {
+    std::vector<std::string> argv{Bin("gw-train-local"), "--config", dir_ + "/learner.pbtxt",
+                                  "--actor-config", dir_ + "/actor.pbtxt", "--environments", "1",
+                                  "--progress-period-s", "1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return argv;
+  }
+  std::string dir_;
+};
+
+TEST_F(TrainLocalCli, InterruptResumeAndEvaluate) {
+  const std::string run = dir_ + "/run";
+  {
+    t::ChildProcess p(Train({"--run-dir", run}), dir_ + "/first.log");
+    ASSERT_TRUE(p.WaitForOutput("evaluation round 2", 240s)) << p.Output();
+    p.Signal(SIGINT);
+    ASSERT_EQ(p.WaitExit(60s), 0) << p.Output();
+    EXPECT_NE(p.Output().find("stop requested"), std::string::npos);
+  }
+  const auto first = gw::learner::ListCheckpoints(run);
+  ASSERT_FALSE(first.empty());
+  const auto c1 = gw::learner::ReadCheckpointFile(first.front());
+  EXPECT_GT(c1.updates(), 0);
+  EXPECT_GE(c1.progress().evaluation_rounds(), 2);
+  for (const char* f : {"config.pbtxt", "metrics.csv", "episodes.csv", "evaluations.csv",
+                        "learning_curve.png", "policy.onnx"}) {
+    EXPECT_TRUE(fs::exists(fs::path(run) / f)) << f;
+  }
+  const int metrics_rows = Lines(fs::path(run) / "metrics.csv");
+  const int episode_rows = Lines(fs::path(run) / "episodes.csv");
+
+  {
+    const std::string more = std::to_string(c1.progress().training_env_steps() + 300);
+    t::ChildProcess p(Train({"--resume", run, "--max-env-steps", more}), dir_ + "/second.log");
+    ASSERT_EQ(p.WaitExit(240s), 0) << p.Output();
+    EXPECT_NE(p.Output().find("resumed"), std::string::npos) << p.Output();
+  }
+  const auto c2 = gw::learner::ReadCheckpointFile(gw::learner::ListCheckpoints(run).front());
+  EXPECT_GT(c2.updates(), c1.updates());
+  EXPECT_GE(c2.progress().training_env_steps(), c1.progress().training_env_steps() + 300);
+  EXPECT_GE(c2.progress().training_episodes(), c1.progress().training_episodes());
+  EXPECT_GT(c2.replay().live_transitions(), c1.replay().live_transitions());
+  EXPECT_GT(Lines(fs::path(run) / "metrics.csv"), metrics_rows);
+  EXPECT_GT(Lines(fs::path(run) / "episodes.csv"), episode_rows);
+
+  {
+    t::ChildProcess p({Bin("gw-eval"), "--run-dir", run, "--actor-config", dir_ + "/actor.pbtxt",
+                       "--targets-per-branch", "2"},
+                      dir_ + "/eval.log");
+    ASSERT_EQ(p.WaitExit(240s), 0) << p.Output();
+    EXPECT_NE(p.Output().find("vena_hepatica_dextra"), std::string::npos) << p.Output();
+  }
+  EXPECT_EQ(Lines(fs::path(run) / "eval" / "evaluation.csv"), 1 + 3 + 1);  // header, 3 veins, all
+  EXPECT_TRUE(fs::exists(fs::path(run) / "eval" / "trajectories.png"));
+}
+
+TEST_F(TrainLocalCli, BadInputMeetsClearErrors) {
+  {
+    fs::create_directories(dir_ + "/empty");
+    t::ChildProcess p(Train({"--resume", dir_ + "/empty"}), dir_ + "/resume.log");
+    EXPECT_EQ(p.WaitExit(60s), 1);
+    EXPECT_NE(p.Output().find("holds no checkpoint"), std::string::npos) << p.Output();
+  }
+  {
+    t::ChildProcess p({Bin("gw-train-local"), "--config", dir_ + "/learner.pbtxt",
+                       "--actor-config", dir_ + "/other_actor.pbtxt", "--run-dir",
+                       dir_ + "/never"},
+                      dir_ + "/mismatch.log");
+    EXPECT_EQ(p.WaitExit(60s), 2);
+    EXPECT_NE(p.Output().find("task blocks"), std::string::npos) << p.Output();
+    EXPECT_FALSE(fs::exists(dir_ + "/never"));
+  }
+  {
+    std::ofstream(dir_ + "/broken.gwck") << "GWCK but nothing after it";
+    t::ChildProcess p({Bin("gw-eval"), "--checkpoint", dir_ + "/broken.gwck"}, dir_ + "/ev.log");
+    EXPECT_EQ(p.WaitExit(60s), 1);
+    EXPECT_NE(p.Output().find("broken.gwck"), std::string::npos) << p.Output();
+  }
+}
+
+}  // namespace
