@@ -233,8 +233,12 @@ void Trainer::EnvironmentLoop(int index) {
     stop_ = true;
     return;
   }
-  std::mt19937_64 rng(o_.seed * 1000003ull + static_cast<uint64_t>(index) * 7919ull +
-                      static_cast<uint64_t>(training_started_));
+  uint64_t started = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    started = static_cast<uint64_t>(training_started_);  // a resumed run draws new episodes
+  }
+  std::mt19937_64 rng(o_.seed * 1000003ull + static_cast<uint64_t>(index) * 7919ull + started);
   std::unique_ptr<gw::learner::Policy> policy;
   while (!stop_) {
     const Job job = NextJob();

@@ -30,6 +30,8 @@ struct LocalTrainerOptions {
   gw::config::LearnerConfig learner;
   Exploration exploration;
   int environments = 1;
+  // Builds environment `index` (0..environments-1) on its thread; called once more with -1 on
+  // the calling thread to learn the task's dimensions.
   std::function<std::unique_ptr<GoalEnvironment>(int index)> make_environment;
   gw::learner::VectorF action_low, action_high;  // physical limits the exported policy uses
   std::filesystem::path run_dir;

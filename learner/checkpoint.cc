@@ -122,25 +122,15 @@ ck::Replay SaveReplay(const ReplayStorage& s) {
 }
 
 ReplayStorage LoadReplay(const ck::Replay& r, const EpisodeDims& dims) {
-  ReplayStorage s;
-  s.dims = dims;
-  s.capacity_slots = r.capacity_slots();
-  const int64_t n = s.capacity_slots, used = r.used_slots();
+  const int64_t n = r.capacity_slots(), used = r.used_slots();
   if (n < 2 || used < 0 || used > n) throw CheckpointError("checkpoint: replay sizes out of range");
-  s.observations = MatrixF::Zero(dims.observation, n);
-  s.achieved_goal_inputs = MatrixF::Zero(dims.goal_input, n);
-  s.achieved_goals = MatrixF::Zero(dims.goal, n);
-  s.actions = MatrixF::Zero(dims.action, n);
-  s.goal_inputs = MatrixF::Zero(dims.goal_input, n);
-  s.goals = MatrixF::Zero(dims.goal, n);
+  ReplayStorage s = EmptyReplayStorage(dims, n);
   LoadColumns(r.observations(), used, &s.observations, "replay observations");
   LoadColumns(r.achieved_goal_inputs(), used, &s.achieved_goal_inputs, "replay achieved goal inputs");
   LoadColumns(r.achieved_goals(), used, &s.achieved_goals, "replay achieved goals");
   LoadColumns(r.actions(), used, &s.actions, "replay actions");
   LoadColumns(r.goal_inputs(), used, &s.goal_inputs, "replay goal inputs");
   LoadColumns(r.goals(), used, &s.goals, "replay goals");
-  s.episode_start.assign(n, 0);
-  s.episode_transitions.assign(n, 0);
   FromBytes(r.episode_start_i64(), used, s.episode_start.data(), "replay episode starts");
   FromBytes(r.episode_transitions_i32(), used, s.episode_transitions.data(),
             "replay episode lengths");

@@ -5,20 +5,24 @@
 
 namespace gw::learner {
 
-ReplayBuffer::ReplayBuffer(const EpisodeDims& dims, int64_t capacity_slots) : dims_(dims) {
-  if (capacity_slots < 2) throw std::invalid_argument("replay capacity must be >= 2 slots");
-  ReplayStorage& s = storage_;
+ReplayStorage EmptyReplayStorage(const EpisodeDims& dims, int64_t n) {
+  if (n < 2) throw std::invalid_argument("replay capacity must be >= 2 slots");
+  ReplayStorage s;
   s.dims = dims;
-  s.capacity_slots = capacity_slots;
-  s.observations = MatrixF::Zero(dims.observation, capacity_slots);
-  s.achieved_goal_inputs = MatrixF::Zero(dims.goal_input, capacity_slots);
-  s.achieved_goals = MatrixF::Zero(dims.goal, capacity_slots);
-  s.actions = MatrixF::Zero(dims.action, capacity_slots);
-  s.goal_inputs = MatrixF::Zero(dims.goal_input, capacity_slots);
-  s.goals = MatrixF::Zero(dims.goal, capacity_slots);
-  s.episode_start.assign(capacity_slots, 0);
-  s.episode_transitions.assign(capacity_slots, 0);
+  s.capacity_slots = n;
+  s.observations = MatrixF::Zero(dims.observation, n);
+  s.achieved_goal_inputs = MatrixF::Zero(dims.goal_input, n);
+  s.achieved_goals = MatrixF::Zero(dims.goal, n);
+  s.actions = MatrixF::Zero(dims.action, n);
+  s.goal_inputs = MatrixF::Zero(dims.goal_input, n);
+  s.goals = MatrixF::Zero(dims.goal, n);
+  s.episode_start.assign(n, 0);
+  s.episode_transitions.assign(n, 0);
+  return s;
 }
+
+ReplayBuffer::ReplayBuffer(const EpisodeDims& dims, int64_t capacity_slots)
+    : dims_(dims), storage_(EmptyReplayStorage(dims, capacity_slots)) {}
 
 void ReplayBuffer::Insert(const Episode& e) {
   const std::string error = CheckEpisode(e, dims_);

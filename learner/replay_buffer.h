@@ -39,6 +39,9 @@ struct ReplayStorage {
   int64_t inserted_transitions = 0;
 };
 
+// An empty storage of `capacity_slots` slots: every array sized, zero, no episode.
+ReplayStorage EmptyReplayStorage(const EpisodeDims& dims, int64_t capacity_slots);
+
 class ReplayBuffer {
  public:
   ReplayBuffer(const EpisodeDims& dims, int64_t capacity_slots);

@@ -11,6 +11,11 @@ target_include_directories(gwnav_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gwnav_test_support PUBLIC idl)
 target_compile_options(gwnav_test_support PRIVATE ${GWNAV_WARNINGS})
 
+# A counting global operator new, for the tests that assert allocation-free hot paths only.
+add_library(gwnav_allocation_counter STATIC support/allocation_counter.cc)
+target_include_directories(gwnav_allocation_counter PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(gwnav_allocation_counter PRIVATE ${GWNAV_WARNINGS})
+
 # Toy goal-reaching tasks for the learning tests.
 add_library(gwnav_learning_test_support STATIC support/point_mass_task.cc)
 target_link_libraries(gwnav_learning_test_support PUBLIC actor_worker)

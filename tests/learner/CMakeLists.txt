@@ -3,6 +3,7 @@ gwnav_test(rate_limiter_test unit SOURCES rate_limiter_test.cc LIBS learner)
 gwnav_test(replay_her_test unit SOURCES replay_her_test.cc LIBS learner)
 gwnav_test(checkpoint_test unit SOURCES checkpoint_test.cc LIBS learner)
 gwnav_test(onnx_parity_test unit SOURCES onnx_parity_test.cc LIBS learner)
-gwnav_test(learner_allocation_test unit SOURCES learner_allocation_test.cc LIBS learner)
+gwnav_test(learner_allocation_test unit SOURCES learner_allocation_test.cc
+           LIBS learner gwnav_allocation_counter)
 gwnav_test(point_mass_learning_test unit SOURCES point_mass_learning_test.cc
            LIBS gwnav_learning_test_support TIMEOUT 400)

@@ -1,26 +1,11 @@
 // The hot paths allocate nothing once warm: a learner update (HER sampling, rate limiter, DDPG
-// update, Polyak) between two weight publications, and a batch-1 policy action. Counted by replacing the global operator new of this test binary.
+// update, Polyak) between two weight publications, and a batch-1 policy action. Counted by tests/support/allocation_counter
+// (a counting global operator new).
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "learner/learner.h"
 #include "tests/learner/learner_test_config.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace gw::learner {
 namespace {
@@ -48,16 +33,18 @@ TEST(LearnerAllocation, UpdatesAndActionsAllocateNothing) {
   const VectorF obs = VectorF::Random(34), goal = VectorF::Random(2);
   policy.Act(obs, goal);
 
-  g_allocations = 0;
-  g_counting = true;
+  // The counter sees an allocation (else the checks below would prove nothing).
+  gw::testing::StartCountingAllocations();
+  auto* probe = new std::vector<float>(16);
+  EXPECT_GE(gw::testing::StopCountingAllocations(), 1);
+  delete probe;
+
+  gw::testing::StartCountingAllocations();
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(learner.Update(std::chrono::milliseconds(10)));
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0) << "sampling + DDPG update allocated";
-  g_allocations = 0;
-  g_counting = true;
+  EXPECT_EQ(gw::testing::StopCountingAllocations(), 0) << "sampling + DDPG update allocated";
+  gw::testing::StartCountingAllocations();
   for (int i = 0; i < 20; ++i) policy.Act(obs, goal);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0) << "Policy::Act allocated";
+  EXPECT_EQ(gw::testing::StopCountingAllocations(), 0) << "Policy::Act allocated";
 }
 
 }  // namespace
