@@ -92,10 +92,11 @@ UpdateStats Ddpg::Update(const TransitionBatch& batch) {
   critic_in_next_.bottomRows(a) = actor_target_.Forward(actor_in_next_);
   const MatrixF& next_q = critic_target_.Forward(critic_in_next_);
   const float gamma = static_cast<float>(settings_.gamma);
-  target_q_ = (batch.rewards.array() + gamma * (1.0f - batch.terminals.array()) * next_q.array())
-                  .cwiseMax(static_cast<float>(return_low_))
-                  .cwiseMin(static_cast<float>(return_high_))
-                  .matrix();
+  const float low = static_cast<float>(return_low_), high = static_cast<float>(return_high_);
+  for (int i = 0; i < b; ++i) {
+    const float y = batch.rewards(0, i) + gamma * (1.0f - batch.terminals(0, i)) * next_q(0, i);
+    target_q_(0, i) = std::clamp(y, low, high);
+  }
   stats.target_mean = target_q_.mean();
 
   // Critic step.

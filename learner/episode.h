@@ -15,7 +15,8 @@
 
 namespace gw::learner {
 
-// Matches gw::rl::v1::EpisodeOutcome (idl/wire/gw_rl.idl) value for value.
+// The classes of a finished episode; gw::rl::v1::EpisodeOutcome (idl/wire/gw_rl.idl) carries the
+// same four on the wire, plus OUTCOME_NONE (still running) and OUTCOME_SIM_ERROR, offset by one.
 enum class EpisodeOutcome : int32_t {
   kSuccess = 0,
   kWrongBranch = 1,

@@ -28,7 +28,7 @@ std::string Tick(double v) {
 
 void DrawLearningCurve(const std::vector<CurveSeries>& series, const PlotAxes& axes,
                        const std::filesystem::path& png_path) {
-  const int width = 900, height = 520, left = 80, right = 30, top = 50, bottom = 70;
+  const int width = 900, height = 520, left = 95, right = 30, top = 50, bottom = 70;
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   double x_max = 1;
   for (const CurveSeries& s : series) {
