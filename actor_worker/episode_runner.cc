@@ -10,16 +10,16 @@ double Uniform01(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 
 }  // namespace
 
 gw::learner::Episode RunEpisode(GoalEnvironment* env, gw::learner::Policy* policy,
-                              const Exploration& exploration, bool evaluation,
-                              std::mt19937_64* rng, EpisodeSummary* summary) {
+                                const Exploration& exploration, bool evaluation,
+                                std::mt19937_64* rng, EpisodeSummary* summary) {
   const GoalStep first = env->Reset(rng);
   return ContinueEpisode(env, first, policy, exploration, evaluation, rng, summary);
 }
 
 gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep step,
-                                   gw::learner::Policy* policy, const Exploration& exploration,
-                                   bool evaluation, std::mt19937_64* rng,
-                                   EpisodeSummary* summary) {
+                                     gw::learner::Policy* policy, const Exploration& exploration,
+                                     bool evaluation, std::mt19937_64* rng,
+                                     EpisodeSummary* summary) {
   const gw::learner::EpisodeDims d = env->dims();
   const int max_steps = env->max_episode_steps();
   gw::learner::Episode e;
@@ -44,8 +44,9 @@ gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep step,
     e.achieved_goal_inputs.col(t) = *step.achieved_goal_input;
     e.achieved_goals.col(t) = *step.achieved_goal;
     if (step.done || t == max_steps) break;
-    const bool random = policy == nullptr ||
-                        (scale > 0 && Uniform01(rng) < exploration.random_action_probability * scale);
+    const bool random =
+        policy == nullptr ||
+        (scale > 0 && Uniform01(rng) < exploration.random_action_probability * scale);
     if (random) {
       for (int k = 0; k < d.action; ++k) action[k] = static_cast<float>(2 * Uniform01(rng) - 1);
     } else {

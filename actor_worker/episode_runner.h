@@ -32,13 +32,13 @@ struct EpisodeSummary {
 // Runs to the end of the episode. `policy` may be null (random actions). Throws what the
 // environment throws (e.g. gw::sim::SimulationError).
 gw::learner::Episode RunEpisode(GoalEnvironment* env, gw::learner::Policy* policy,
-                              const Exploration& exploration, bool evaluation,
-                              std::mt19937_64* rng, EpisodeSummary* summary);
+                                const Exploration& exploration, bool evaluation,
+                                std::mt19937_64* rng, EpisodeSummary* summary);
 
 // The same from a prepared first step (after a Reset the caller made, e.g. with a chosen goal).
 gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep first,
-                                   gw::learner::Policy* policy, const Exploration& exploration,
-                                   bool evaluation, std::mt19937_64* rng,
-                                   EpisodeSummary* summary);
+                                     gw::learner::Policy* policy, const Exploration& exploration,
+                                     bool evaluation, std::mt19937_64* rng,
+                                     EpisodeSummary* summary);
 
 }  // namespace gw::actor

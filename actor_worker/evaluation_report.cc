@@ -1,10 +1,9 @@
 #include "actor_worker/evaluation_report.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
 #include <fstream>
 #include <numeric>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "sim_core/scene_picture.h"
@@ -114,8 +113,8 @@ std::string FormatReportTable(const EvaluationReport& r) {
   std::ostringstream out;
   char line[256];
   std::snprintf(line, sizeof line, "%-28s %8s %9s %12s %8s %8s %8s %8s %9s\n", "main branch",
-                "episodes", "success", "time to tgt", "success", "wrong br", "entangl",
-                "timeout", "wiggle");
+                "episodes", "success", "time to tgt", "success", "wrong br", "entangl", "timeout",
+                "wiggle");
   out << line;
   std::snprintf(line, sizeof line, "%-28s %8s %9s %12s %8s %8s %8s %8s %9s\n", "", "", "rate",
                 "mean (s)", "count", "count", "count", "count", "(1/s)");
@@ -159,10 +158,9 @@ void DrawReportTrajectories(const EvaluationReport& r, const gw::sim::VesselTree
     markers.push_back({t.target_mm, ok ? cv::Scalar(30, 110, 20) : cv::Scalar(20, 20, 150)});
   }
   char title[160];
-  std::snprintf(title, sizeof title,
-                "tip trajectories, policy v%lld: %d episodes, %.1f %% success (green)",
-                static_cast<long long>(r.policy_version), r.overall.episodes,
-                100 * r.overall.success_rate());
+  std::snprintf(
+      title, sizeof title, "tip trajectories, policy v%lld: %d episodes, %.1f %% success (green)",
+      static_cast<long long>(r.policy_version), r.overall.episodes, 100 * r.overall.success_rate());
   const cv::Mat image = gw::sim::DrawScene(vessel, {}, paths, markers, title);
   if (!cv::imwrite(png_path.string(), image)) {
     throw std::runtime_error("cannot write " + png_path.string());

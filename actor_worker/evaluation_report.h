@@ -25,7 +25,9 @@ struct BranchEvaluation {
   double episode_seconds = 0;
 
   double success_rate() const { return episodes ? double(outcomes[0]) / episodes : 0.0; }
-  double wiggle_per_s() const { return episode_seconds > 0 ? rotation_sign_changes / episode_seconds : 0.0; }
+  double wiggle_per_s() const {
+    return episode_seconds > 0 ? rotation_sign_changes / episode_seconds : 0.0;
+  }
   double mean_time_to_target_s() const;
 };
 

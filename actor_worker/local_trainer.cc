@@ -184,11 +184,10 @@ void Trainer::RecordEpisode(const Job& job, const Episode& e, const EpisodeSumma
   std::lock_guard<std::mutex> lock(mutex_);
   const double wall = WallS();
   const int64_t index = job.evaluation ? ++evaluation_episodes_ : ++training_episodes_;
-  episodes_csv_->Row(Format("%.1f,%s,%lld,%s,%d,%s,%lld,%d", wall,
-                            job.evaluation ? "evaluation" : "training",
-                            static_cast<long long>(index), gw::learner::OutcomeName(s.outcome),
-                            s.steps, e.target_label.c_str(),
-                            static_cast<long long>(e.policy_version), s.rotation_sign_changes));
+  episodes_csv_->Row(Format(
+      "%.1f,%s,%lld,%s,%d,%s,%lld,%d", wall, job.evaluation ? "evaluation" : "training",
+      static_cast<long long>(index), gw::learner::OutcomeName(s.outcome), s.steps,
+      e.target_label.c_str(), static_cast<long long>(e.policy_version), s.rotation_sign_changes));
   if (!job.evaluation) {
     training_env_steps_ += s.steps;
     recent_training_success_.push_back(s.success);
@@ -202,17 +201,17 @@ void Trainer::RecordEpisode(const Job& job, const Episode& e, const EpisodeSumma
   round_.success_rate = static_cast<double>(round_.outcomes[0]) / round_done_;
   round_.updates = learner_.counters().updates;
   round_.wall_s = wall;
-  evaluations_csv_->Row(Format("%lld,%lld,%lld,%lld,%.1f,%.4f,%d,%d,%d,%d",
-                               static_cast<long long>(round_.round),
-                               static_cast<long long>(round_.training_env_steps),
-                               static_cast<long long>(round_.training_episodes),
-                               static_cast<long long>(round_.updates), round_.wall_s,
-                               round_.success_rate, round_.outcomes[0], round_.outcomes[1],
-                               round_.outcomes[2], round_.outcomes[3]));
-  spdlog::info("evaluation round {}: success {:.1f} % ({} episodes; wrong branch {}, "
-               "entanglement {}, timeout {}) at {} env steps, {:.0f} s",
-               round_.round, 100 * round_.success_rate, round_done_, round_.outcomes[1],
-               round_.outcomes[2], round_.outcomes[3], round_.training_env_steps, wall);
+  evaluations_csv_->Row(
+      Format("%lld,%lld,%lld,%lld,%.1f,%.4f,%d,%d,%d,%d", static_cast<long long>(round_.round),
+             static_cast<long long>(round_.training_env_steps),
+             static_cast<long long>(round_.training_episodes),
+             static_cast<long long>(round_.updates), round_.wall_s, round_.success_rate,
+             round_.outcomes[0], round_.outcomes[1], round_.outcomes[2], round_.outcomes[3]));
+  spdlog::info(
+      "evaluation round {}: success {:.1f} % ({} episodes; wrong branch {}, "
+      "entanglement {}, timeout {}) at {} env steps, {:.0f} s",
+      round_.round, 100 * round_.success_rate, round_done_, round_.outcomes[1], round_.outcomes[2],
+      round_.outcomes[3], round_.training_env_steps, wall);
   best_success_rate_ = std::max(best_success_rate_, round_.success_rate);
   if (round_.success_rate >= 0.9 && result_.first_success_90_wall_s < 0) {
     result_.first_success_90_wall_s = wall;
@@ -258,7 +257,8 @@ void Trainer::EnvironmentLoop(int index) {
       continue;
     }
     if (!job.evaluation) {
-      while (!stop_ && !learner_.AdmitInsert(episode.transitions(), std::chrono::milliseconds(200))) {
+      while (!stop_ &&
+             !learner_.AdmitInsert(episode.transitions(), std::chrono::milliseconds(200))) {
       }
       if (stop_) break;
     }
@@ -291,7 +291,7 @@ gw::learner::checkpoint::Progress Trainer::ProgressState(double wall_s) {
 void Trainer::Checkpoint() {
   const auto t0 = Clock::now();
   const auto c = gw::learner::CaptureCheckpoint(learner_, ProgressState(WallS()),
-                                              o_.learner.checkpoint().include_replay());
+                                                o_.learner.checkpoint().include_replay());
   const auto path = gw::learner::CheckpointPath(o_.run_dir, learner_.counters().updates);
   gw::learner::WriteCheckpointFile(c, path);
   gw::learner::PruneCheckpoints(o_.run_dir, o_.learner.checkpoint().keep_last());
@@ -312,14 +312,18 @@ void Trainer::RedrawCurve() {
     eval.x.push_back(x);
     eval.y.push_back(y);
   }
-  gw::learner::CurveSeries training{"training success (last 100 episodes, with noise)", {}, {},
-                                  0xff7f0e};
+  gw::learner::CurveSeries training{
+      "training success (last 100 episodes, with noise)", {}, {}, 0xff7f0e};
   for (const auto& [x, y] : train) {
     training.x.push_back(x);
     training.y.push_back(y);
   }
-  gw::learner::PlotAxes axes{"gwnav: success rate over exploration steps", "training env steps",
-                           "success rate", 0.0, 1.0, 0.9};
+  gw::learner::PlotAxes axes{"gwnav: success rate over exploration steps",
+                             "training env steps",
+                             "success rate",
+                             0.0,
+                             1.0,
+                             0.9};
   try {
     gw::learner::DrawLearningCurve({eval, training}, axes, o_.run_dir / "learning_curve.png");
   } catch (const std::exception& e) {
@@ -347,20 +351,21 @@ void Trainer::Progress(double wall_s, double period_s) {
   last_steps_ = steps;
   last_updates_ = c.updates;
   const double n = std::max<int64_t>(loss_count_, 1);
-  metrics_csv_->Row(Format(
-      "%.1f,%lld,%lld,%lld,%lld,%lld,%.1f,%.1f,%.5f,%.5f,%.4f,%.3f,%.4f,%lld,%lld,%lld", wall_s,
-      static_cast<long long>(steps), static_cast<long long>(eval_steps),
-      static_cast<long long>(episodes), static_cast<long long>(c.updates),
-      static_cast<long long>(learner_.replay_transitions()), steps_per_s, updates_per_s,
-      loss_critic_ / n, loss_actor_ / n, q_mean_ / n, train_success, eval_success,
-      static_cast<long long>(c.policy_version), static_cast<long long>(c.rejected_episodes),
-      static_cast<long long>(failed)));
-  spdlog::info("{:.0f} s | env steps {} ({:.0f}/s) | updates {} ({:.1f}/s) | replay {} | "
-               "train success {:.0f} % | eval {} | Q {:.2f} | critic loss {:.4f}",
-               wall_s, steps, steps_per_s, c.updates, updates_per_s, learner_.replay_transitions(),
-               100 * train_success,
-               eval_success < 0 ? std::string("-") : Format("%.1f %%", 100 * eval_success),
-               q_mean_ / n, loss_critic_ / n);
+  metrics_csv_->Row(
+      Format("%.1f,%lld,%lld,%lld,%lld,%lld,%.1f,%.1f,%.5f,%.5f,%.4f,%.3f,%.4f,%lld,%lld,%lld",
+             wall_s, static_cast<long long>(steps), static_cast<long long>(eval_steps),
+             static_cast<long long>(episodes), static_cast<long long>(c.updates),
+             static_cast<long long>(learner_.replay_transitions()), steps_per_s, updates_per_s,
+             loss_critic_ / n, loss_actor_ / n, q_mean_ / n, train_success, eval_success,
+             static_cast<long long>(c.policy_version), static_cast<long long>(c.rejected_episodes),
+             static_cast<long long>(failed)));
+  spdlog::info(
+      "{:.0f} s | env steps {} ({:.0f}/s) | updates {} ({:.1f}/s) | replay {} | "
+      "train success {:.0f} % | eval {} | Q {:.2f} | critic loss {:.4f}",
+      wall_s, steps, steps_per_s, c.updates, updates_per_s, learner_.replay_transitions(),
+      100 * train_success,
+      eval_success < 0 ? std::string("-") : Format("%.1f %%", 100 * eval_success), q_mean_ / n,
+      loss_critic_ / n);
   loss_critic_ = loss_actor_ = q_mean_ = 0;
   loss_count_ = 0;
 }
@@ -413,7 +418,8 @@ LocalTrainingResult Trainer::Run() {
       if (result_.rounds.size() != rounds_drawn) {
         rounds_drawn = result_.rounds.size();
         if (result_.rounds.back().success_rate >= o_.stop_at_success_rate) {
-          spdlog::info("success rate {:.1f} % reached the stop level", 100 * result_.rounds.back().success_rate);
+          spdlog::info("success rate {:.1f} % reached the stop level",
+                       100 * result_.rounds.back().success_rate);
           done = true;
         }
       }
@@ -437,7 +443,7 @@ LocalTrainingResult Trainer::Run() {
   Checkpoint();
   const auto snapshot = learner_.CurrentPolicy();
   gw::learner::ExportPolicyOnnx(*snapshot, o_.run_dir / "policy.onnx",
-                              "gwnav actor, policy version " + std::to_string(snapshot->version));
+                                "gwnav actor, policy version " + std::to_string(snapshot->version));
   result_.training_env_steps = training_env_steps_;
   result_.updates = learner_.counters().updates;
   result_.wall_s = WallS();

@@ -61,7 +61,7 @@ struct LocalTrainingResult {
   std::vector<EvaluationRound> rounds;  // of this invocation
   int64_t training_env_steps = 0;
   int64_t updates = 0;
-  double wall_s = 0;                 // over all invocations of the run
+  double wall_s = 0;  // over all invocations of the run
   double first_success_90_wall_s = -1;
   int64_t first_success_90_env_steps = -1;
   std::filesystem::path last_checkpoint;

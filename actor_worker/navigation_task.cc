@@ -1,10 +1,10 @@
 #include "actor_worker/navigation_task.h"
 
-#include "actor_worker/sim_wire_environment.h"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "actor_worker/sim_wire_environment.h"
 
 namespace gw::actor {
 namespace {
@@ -89,8 +89,8 @@ GoalStep NavigationTask::Reset(std::mt19937_64* rng) {
 
 NavigationTask::TrackedFrame NavigationTask::Sample(const WireFrame& frame) const {
   TrackedFrame f{frame.t_s, {}};
-  const int stride = std::max(1, static_cast<int>(std::lround(task_.tracking_spacing_mm() /
-                                                              kTrackerSpacingMm)));
+  const int stride =
+      std::max(1, static_cast<int>(std::lround(task_.tracking_spacing_mm() / kTrackerSpacingMm)));
   const auto& pts = frame.tracking_image_mm;
   for (int i = 0; i < task_.tracking_points(); ++i) {
     const size_t k = std::min(static_cast<size_t>(i * stride), pts.size() - 1);
@@ -112,9 +112,11 @@ std::vector<Eigen::Vector2d> NavigationTask::Delayed(double t_s) {
     const TrackedFrame& a = true_frames_[i - 1];
     const TrackedFrame& b = true_frames_[i];
     if (query >= a.t_s) {
-      const double w = b.t_s > a.t_s ? std::clamp((query - a.t_s) / (b.t_s - a.t_s), 0.0, 1.0) : 1.0;
+      const double w =
+          b.t_s > a.t_s ? std::clamp((query - a.t_s) / (b.t_s - a.t_s), 0.0, 1.0) : 1.0;
       std::vector<Eigen::Vector2d> out(a.points_mm.size());
-      for (size_t k = 0; k < out.size(); ++k) out[k] = (1 - w) * a.points_mm[k] + w * b.points_mm[k];
+      for (size_t k = 0; k < out.size(); ++k)
+        out[k] = (1 - w) * a.points_mm[k] + w * b.points_mm[k];
       return out;
     }
   }

@@ -85,9 +85,9 @@ class NavigationTask : public GoalEnvironment {
   Eigen::Vector2d image_centre_mm_, image_half_extent_mm_;
 
   const WireFrame* frame_ = nullptr;
-  std::deque<TrackedFrame> true_frames_;                   // recent frames, newest last
-  std::deque<std::vector<Eigen::Vector2d>> observed_;      // delayed frames, newest first
-  std::deque<gw::learner::VectorF> last_actions_;            // newest first
+  std::deque<TrackedFrame> true_frames_;               // recent frames, newest last
+  std::deque<std::vector<Eigen::Vector2d>> observed_;  // delayed frames, newest first
+  std::deque<gw::learner::VectorF> last_actions_;      // newest first
   gw::learner::VectorF observation_, achieved_goal_input_, achieved_goal_, goal_input_, goal_;
   Eigen::Vector3d target_mm_ = Eigen::Vector3d::Zero();
   int target_branch_ = -1;

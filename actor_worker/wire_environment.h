@@ -6,7 +6,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <vector>
 
 #include "sim_core/simulator.h"

@@ -22,9 +22,9 @@ void Adam::Step(const VectorF& gradient, VectorF* parameters) {
   const double t = static_cast<double>(state_.steps);
   const float step = static_cast<float>(learning_rate_ / (1.0 - std::pow(kBeta1, t)));
   const float v_scale = static_cast<float>(1.0 / (1.0 - std::pow(kBeta2, t)));
-  parameters->array() -= step * state_.first_moment.array() /
-                         ((state_.second_moment.array() * v_scale).sqrt() +
-                          static_cast<float>(kEpsilon));
+  parameters->array() -=
+      step * state_.first_moment.array() /
+      ((state_.second_moment.array() * v_scale).sqrt() + static_cast<float>(kEpsilon));
 }
 
 void Adam::set_state(const AdamState& state) {

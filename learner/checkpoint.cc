@@ -1,11 +1,11 @@
 #include "learner/checkpoint.h"
 
+#include <google/protobuf/text_format.h>
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
-
-#include <google/protobuf/text_format.h>
 
 #include "deploy/runtime/atomic_file.h"
 #include "idl/dds/crc32.h"
@@ -67,7 +67,8 @@ void LoadOptimizer(const ck::Optimizer& o, Adam* adam, const char* what) {
   FromBytes(o.first_moment(), s.first_moment.size(), s.first_moment.data(), what);
   FromBytes(o.second_moment(), s.second_moment.size(), s.second_moment.data(), what);
   s.steps = o.steps();
-  if (!(o.learning_rate() > 0)) throw CheckpointError(std::string("checkpoint: ") + what + " learning rate <= 0");
+  if (!(o.learning_rate() > 0))
+    throw CheckpointError(std::string("checkpoint: ") + what + " learning rate <= 0");
   adam->set_state(s);
   adam->set_learning_rate(o.learning_rate());
 }
@@ -126,7 +127,8 @@ ReplayStorage LoadReplay(const ck::Replay& r, const EpisodeDims& dims) {
   if (n < 2 || used < 0 || used > n) throw CheckpointError("checkpoint: replay sizes out of range");
   ReplayStorage s = EmptyReplayStorage(dims, n);
   LoadColumns(r.observations(), used, &s.observations, "replay observations");
-  LoadColumns(r.achieved_goal_inputs(), used, &s.achieved_goal_inputs, "replay achieved goal inputs");
+  LoadColumns(r.achieved_goal_inputs(), used, &s.achieved_goal_inputs,
+              "replay achieved goal inputs");
   LoadColumns(r.achieved_goals(), used, &s.achieved_goals, "replay achieved goals");
   LoadColumns(r.actions(), used, &s.actions, "replay actions");
   LoadColumns(r.goal_inputs(), used, &s.goal_inputs, "replay goal inputs");
@@ -164,7 +166,8 @@ ck::Checkpoint CaptureCheckpoint(Learner& learner, const ck::Progress& progress,
   *c.mutable_observation_normalizer() = SaveNormalizer(ddpg.observation_normalizer());
   *c.mutable_goal_normalizer() = SaveNormalizer(ddpg.goal_normalizer());
   if (include_replay) {
-    *c.mutable_replay() = learner.replay().Read([](const ReplayStorage& s) { return SaveReplay(s); });
+    *c.mutable_replay() =
+        learner.replay().Read([](const ReplayStorage& s) { return SaveReplay(s); });
   }
   const LearnerCounters counters = learner.counters();
   c.set_updates(counters.updates);
@@ -194,10 +197,10 @@ void RestoreCheckpoint(const ck::Checkpoint& c, Learner* learner) {
   const EpisodeDims& d = learner->dims();
   const EpisodeDims saved{c.observation_dim(), c.goal_input_dim(), c.goal_dim(), c.action_dim()};
   if (!(saved == d)) {
-    throw CheckpointError("checkpoint: task dimensions (observation " +
-                          std::to_string(saved.observation) + ", goal " +
-                          std::to_string(saved.goal_input) + ") differ from this config's (" +
-                          std::to_string(d.observation) + ", " + std::to_string(d.goal_input) + ")");
+    throw CheckpointError(
+        "checkpoint: task dimensions (observation " + std::to_string(saved.observation) +
+        ", goal " + std::to_string(saved.goal_input) + ") differ from this config's (" +
+        std::to_string(d.observation) + ", " + std::to_string(d.goal_input) + ")");
   }
   Ddpg& ddpg = learner->ddpg();
   LoadNetwork(c.actor(), &ddpg.actor(), "actor");
@@ -308,7 +311,8 @@ ck::Checkpoint ReadCheckpointFile(const std::filesystem::path& path) {
   std::memcpy(&version, file.data() + 4, 4);
   std::memcpy(&size, file.data() + 8, 8);
   std::memcpy(&crc, file.data() + 16, 4);
-  if (version != kFileVersion) throw bad("file version " + std::to_string(version) + ", expected 1");
+  if (version != kFileVersion)
+    throw bad("file version " + std::to_string(version) + ", expected 1");
   if (file.size() - kHeaderBytes != size) {
     throw bad("truncated or padded: payload is " + std::to_string(file.size() - kHeaderBytes) +
               " bytes, the header says " + std::to_string(size));

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "learner/learner.h"
 #include "learner/checkpoint.pb.h"
+#include "learner/learner.h"
 
 namespace gw::learner {
 

@@ -54,8 +54,10 @@ Ddpg::Ddpg(const DdpgSettings& s, const EpisodeDims& d, uint64_t seed)
   if (!(s.gamma >= 0 && s.gamma < 1)) throw std::invalid_argument("gamma must be in [0, 1)");
   // Every return the reward can produce lies in [low, high]: a per-step reward in
   // [step, step + success], discounted over an unbounded horizon.
-  const double lo = std::min({s.reward.step_reward, s.reward.step_reward + s.reward.success_reward, 0.0});
-  const double hi = std::max({s.reward.step_reward, s.reward.step_reward + s.reward.success_reward, 0.0});
+  const double lo =
+      std::min({s.reward.step_reward, s.reward.step_reward + s.reward.success_reward, 0.0});
+  const double hi =
+      std::max({s.reward.step_reward, s.reward.step_reward + s.reward.success_reward, 0.0});
   return_low_ = lo / (1.0 - s.gamma);
   return_high_ = hi / (1.0 - s.gamma);
 }

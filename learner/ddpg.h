@@ -1,6 +1,7 @@
 // Ddpg: deep deterministic policy gradient (Lillicrap et al. 2016) for goal-conditioned
 // inputs, as in the HER baseline (Andrychowicz et al. 2017):
-//   critic: minimise mean (Q(o, g, a) - y)^2, y = clip(r + gamma (1 - terminal) Q'(o', g, mu'(o', g)))
+//   critic: minimise mean (Q(o, g, a) - y)^2, y = clip(r + gamma (1 - terminal) Q'(o', g, mu'(o',
+//   g)))
 //           with y clipped to the returns the reward can produce ([step/(1-gamma), 0] for -1/0);
 //   actor:  minimise -mean Q(o, g, mu(o, g)) + l2 * mean(mu(o, g)^2) (actions in [-1, 1]);
 //   targets: theta' <- polyak theta' + (1 - polyak) theta every target_update_every_updates.

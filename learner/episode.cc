@@ -6,10 +6,14 @@ namespace gw::learner {
 
 const char* OutcomeName(EpisodeOutcome outcome) {
   switch (outcome) {
-    case EpisodeOutcome::kSuccess: return "success";
-    case EpisodeOutcome::kWrongBranch: return "wrong_branch";
-    case EpisodeOutcome::kEntanglement: return "entanglement";
-    case EpisodeOutcome::kTimeout: return "timeout";
+    case EpisodeOutcome::kSuccess:
+      return "success";
+    case EpisodeOutcome::kWrongBranch:
+      return "wrong_branch";
+    case EpisodeOutcome::kEntanglement:
+      return "entanglement";
+    case EpisodeOutcome::kTimeout:
+      return "timeout";
   }
   return "unknown";
 }
@@ -36,8 +40,7 @@ std::string CheckEpisode(const Episode& e, const EpisodeDims& d) {
         expect(e.achieved_goal_inputs, d.goal_input, t + 1, "achieved_goal_inputs"),
         expect(e.achieved_goals, d.goal, t + 1, "achieved_goals"),
         expect(e.actions, d.action, t, "actions"),
-        expect(e.goal_input, d.goal_input, 1, "goal_input"),
-        expect(e.goal, d.goal, 1, "goal")}) {
+        expect(e.goal_input, d.goal_input, 1, "goal_input"), expect(e.goal, d.goal, 1, "goal")}) {
     if (!err.empty()) return err;
   }
   if (e.actions.cwiseAbs().maxCoeff() > 1.0f + 1e-6f) return "an action lies outside [-1, 1]";

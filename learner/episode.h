@@ -28,8 +28,8 @@ inline constexpr int kOutcomeCount = 4;
 
 struct EpisodeDims {
   int observation = 0;
-  int goal_input = 0;   // what the networks see of a goal
-  int goal = 0;         // what the reward is computed from
+  int goal_input = 0;  // what the networks see of a goal
+  int goal = 0;        // what the reward is computed from
   int action = 0;
   bool operator==(const EpisodeDims&) const = default;
 };

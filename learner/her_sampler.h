@@ -21,7 +21,7 @@ namespace gw::learner {
 // A sampled batch, one transition per column; allocation-free once sized.
 struct TransitionBatch {
   MatrixF observations, goal_inputs, actions, next_observations;
-  MatrixF rewards, terminals;  // 1 x B; terminal = 1 when the goal was reached
+  MatrixF rewards, terminals;   // 1 x B; terminal = 1 when the goal was reached
   MatrixF next_achieved_goals;  // goal x B: what the reward was computed from
   MatrixF goals;                // goal x B: the (relabelled) goal in reward form
   void Resize(const EpisodeDims& dims, int batch);

@@ -17,8 +17,8 @@ Learner::Learner(const gw::config::LearnerConfig& config, const EpisodeDims& dim
       ddpg_(DdpgSettings::FromConfig(config), dims, config.seed()),
       replay_(dims, config.replay().capacity()),
       sampler_(config.her().strategy(), config.her().replay_k(), GoalRewardFor(config.task())),
-      rate_limiter_(config.rate_limiter().samples_per_insert(), config.replay().min_size_to_sample(),
-                    config.rate_limiter().error_buffer()),
+      rate_limiter_(config.rate_limiter().samples_per_insert(),
+                    config.replay().min_size_to_sample(), config.rate_limiter().error_buffer()),
       rng_(config.seed() ^ 0x9E3779B97F4A7C15ull) {
   if (action_low.size() != dims.action || action_high.size() != dims.action) {
     throw std::invalid_argument("Learner: action limits do not match the action dimension");

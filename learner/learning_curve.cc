@@ -1,10 +1,9 @@
 #include "learner/learning_curve.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace gw::learner {
@@ -36,9 +35,9 @@ void DrawLearningCurve(const std::vector<CurveSeries>& series, const PlotAxes& a
   }
   const double y_span = std::max(axes.y_max - axes.y_min, 1e-9);
   const auto px = [&](double x, double y) {
-    return cv::Point(left + static_cast<int>((width - left - right) * x / x_max),
-                     height - bottom -
-                         static_cast<int>((height - top - bottom) * (y - axes.y_min) / y_span));
+    return cv::Point(
+        left + static_cast<int>((width - left - right) * x / x_max),
+        height - bottom - static_cast<int>((height - top - bottom) * (y - axes.y_min) / y_span));
   };
   const cv::Scalar grey(200, 200, 200), black(0, 0, 0);
   const int font = cv::FONT_HERSHEY_SIMPLEX;

@@ -125,7 +125,8 @@ std::string PolicyToOnnx(const PolicySnapshot& s, const std::string& doc) {
   (void)out;
   AddValueInfo(graph->mutable_output(), "action", a);
   std::string bytes;
-  if (!model.SerializeToString(&bytes)) throw std::runtime_error("ONNX export: serialisation failed");
+  if (!model.SerializeToString(&bytes))
+    throw std::runtime_error("ONNX export: serialisation failed");
   return bytes;
 }
 

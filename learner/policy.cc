@@ -61,10 +61,15 @@ const VectorF& Policy::Act(const Eigen::Ref<const VectorF>& observation,
     throw std::invalid_argument("Policy::Act: observation/goal size does not match the policy");
   }
   const float c = snapshot_.clip;
-  input_.col(0).head(o) = ((observation - snapshot_.observation_mean).array() *
-                           inv_observation_std_.array()).cwiseMax(-c).cwiseMin(c).matrix();
+  input_.col(0).head(o) =
+      ((observation - snapshot_.observation_mean).array() * inv_observation_std_.array())
+          .cwiseMax(-c)
+          .cwiseMin(c)
+          .matrix();
   input_.col(0).tail(g) = ((goal_input - snapshot_.goal_mean).array() * inv_goal_std_.array())
-                              .cwiseMax(-c).cwiseMin(c).matrix();
+                              .cwiseMax(-c)
+                              .cwiseMin(c)
+                              .matrix();
   action_ = actor_.Forward(input_).col(0);
   return action_;
 }

@@ -4,8 +4,7 @@
 
 namespace gw::learner {
 
-RateLimiter::RateLimiter(double samples_per_insert, int64_t min_size_to_sample,
-                         double error_buffer)
+RateLimiter::RateLimiter(double samples_per_insert, int64_t min_size_to_sample, double error_buffer)
     : samples_per_insert_(samples_per_insert),
       min_size_to_sample_(min_size_to_sample),
       min_diff_(min_size_to_sample * samples_per_insert - error_buffer),

@@ -34,7 +34,7 @@ class RateLimiter {
   bool CanSample(int64_t n) const;
 
   void Cancel();
-  void Reset() ;  // clears the cancellation (a paused trainer resumes)
+  void Reset();  // clears the cancellation (a paused trainer resumes)
 
   RateLimiterCounts counts() const;
   void set_counts(const RateLimiterCounts& counts);  // checkpoint restore

@@ -99,7 +99,9 @@ void ReplayBuffer::Restore(ReplayStorage s) {
               std::to_string(storage_.capacity_slots));
   }
   const int64_t n = s.capacity_slots;
-  const auto cols_ok = [n](const MatrixF& m, int rows) { return m.rows() == rows && m.cols() == n; };
+  const auto cols_ok = [n](const MatrixF& m, int rows) {
+    return m.rows() == rows && m.cols() == n;
+  };
   if (!cols_ok(s.observations, dims_.observation) ||
       !cols_ok(s.achieved_goal_inputs, dims_.goal_input) ||
       !cols_ok(s.achieved_goals, dims_.goal) || !cols_ok(s.actions, dims_.action) ||

@@ -31,8 +31,8 @@ struct ReplayStorage {
   // Per slot: the first slot of its episode and the episode's transition count (0 = empty).
   std::vector<int64_t> episode_start;
   std::vector<int32_t> episode_transitions;
-  int64_t write_slot = 0;   // where the next episode starts (or 0 if it does not fit)
-  int64_t high_water = 0;   // slots [0, high_water) have been written at least once
+  int64_t write_slot = 0;                // where the next episode starts (or 0 if it does not fit)
+  int64_t high_water = 0;                // slots [0, high_water) have been written at least once
   std::deque<ReplayEpisodeRecord> live;  // oldest first
   int64_t live_transitions = 0;
   int64_t inserted_episodes = 0;

@@ -15,8 +15,7 @@ constexpr double kTwistSign = 1.0;
 
 }  // namespace
 
-RodStepper::RodStepper(const WireModel& model, const VesselTree* vessel,
-                       LinearSolverKind solver)
+RodStepper::RodStepper(const WireModel& model, const VesselTree* vessel, LinearSolverKind solver)
     : model_(model),
       vessel_(vessel),
       system_(4 * model.num_nodes(), solver),
@@ -145,8 +144,7 @@ void RodStepper::ElasticResiduals(int n, const std::vector<Vec3>& x,
 double RodStepper::ElasticEnergy(const RodState& state) {
   double energy = 0;
   ElasticResiduals(state.num_active, state.x_mm, state.theta_rad, state.d1, state.ref_twist_rad,
-                   false,
-                   [&](int rows, int, const int*, const double*, const double* r) {
+                   false, [&](int rows, int, const int*, const double*, const double* r) {
                      for (int a = 0; a < rows; ++a) energy += 0.5 * r[a] * r[a];
                    });
   return energy;
@@ -159,8 +157,7 @@ double RodStepper::ElasticGradient(const RodState& state, std::vector<double>* g
   if (hessian) hessian->assign(static_cast<size_t>(dofs_total) * dofs_total, 0.0);
   double energy = 0;
   ElasticResiduals(state.num_active, state.x_mm, state.theta_rad, state.d1, state.ref_twist_rad,
-                   true,
-                   [&](int rows, int k, const int* dofs, const double* J, const double* r) {
+                   true, [&](int rows, int k, const int* dofs, const double* J, const double* r) {
                      for (int a = 0; a < rows; ++a) energy += 0.5 * r[a] * r[a];
                      for (int c = 0; c < k; ++c) {
                        for (int a = 0; a < rows; ++a) (*gradient)[dofs[c]] += J[a * k + c] * r[a];
@@ -244,10 +241,9 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
       const double inertia = model_.twist_inertia[i];
       const double dt = theta_trial_[i] - theta_tilde_[i];
       const double dn = theta_trial_[i] - theta_n_[i];
-      system_.AddDiagonal(4 * i + 3, 0.0,
-                          (inertia / (h * h)) * dt + (p.rayleigh_mass * inertia / h) * dn,
-                          0.5 * (inertia / (h * h)) * dt * dt +
-                              0.5 * (p.rayleigh_mass * inertia / h) * dn * dn);
+      system_.AddDiagonal(
+          4 * i + 3, 0.0, (inertia / (h * h)) * dt + (p.rayleigh_mass * inertia / h) * dn,
+          0.5 * (inertia / (h * h)) * dt * dt + 0.5 * (p.rayleigh_mass * inertia / h) * dn * dn);
     }
     // Stiffness damping beta/(2h) |J_n dq|^2 with dq over every DOF (Dirichlet ones move too).
     double r[BandSystem::kMaxResidualRows];

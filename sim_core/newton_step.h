@@ -5,13 +5,13 @@
 // over the free DOFs by Newton's method with a Gauss-Newton Hessian (plus the lateral stiffness
 // of edges in tension) and a line search that interpolates the energy along the step; trial
 // energies transport the twist frames to the trial positions, so the energy searched is the
-// one whose gradient gave the direction. J_n is the elastic residual Jacobian at the start of the sub-step, so the damping is
-// Rayleigh's C = alpha M + beta K as BeamAdapter applies it (defaults 0.1 M + 0.2 K).
-// Contact: penalty 1/2 k g^2 on the signed gap g = lumen margin - contact radius (< 0 when
-// the wire presses into the wall), each node tested only against its tracked vessel segment
-// and the segments within two hops of it (VesselTree::QueryNear). Friction: smoothed Coulomb with the normal force and the
-// tangent plane lagged from the start of the sub-step (IPC, Li et al. 2020), mu = 0.1.
-// All buffers are sized at construction; Substep() does not allocate.
+// one whose gradient gave the direction. J_n is the elastic residual Jacobian at the start of the
+// sub-step, so the damping is Rayleigh's C = alpha M + beta K as BeamAdapter applies it (defaults
+// 0.1 M + 0.2 K). Contact: penalty 1/2 k g^2 on the signed gap g = lumen margin - contact radius (<
+// 0 when the wire presses into the wall), each node tested only against its tracked vessel segment
+// and the segments within two hops of it (VesselTree::QueryNear). Friction: smoothed Coulomb with
+// the normal force and the tangent plane lagged from the start of the sub-step (IPC, Li et al.
+// 2020), mu = 0.1. All buffers are sized at construction; Substep() does not allocate.
 #pragma once
 
 #include <vector>
@@ -62,8 +62,7 @@ class RodStepper {
                const ExternalForces& external, RodState* state);
   // Axial force the base exerts on the wire (push > 0) at the end of the last successful
   // Substep(), which must be the stepper's most recent call: once per control step suffices.
-  double BaseForce(const StepParameters& p, const ExternalForces& external,
-                   const RodState& state);
+  double BaseForce(const StepParameters& p, const ExternalForces& external, const RodState& state);
   // Static equilibrium with the Dirichlet nodes where they are (inertia and damping off),
   // up to `iterations` Newton steps: for tests against closed forms.
   bool SolveStatic(const StepParameters& p, const ExternalForces& external, int iterations,
@@ -102,8 +101,8 @@ class RodStepper {
   std::vector<Vec3> d1_n_, d1_trial_;
   std::vector<double> ref_twist_trial_;
   std::vector<double> ref_twist_n_;
-  std::vector<double> lambda_n_;   // lagged contact normal force per node
-  std::vector<Vec3> normal_n_;     // lagged contact normal per node
+  std::vector<double> lambda_n_;  // lagged contact normal force per node
+  std::vector<Vec3> normal_n_;    // lagged contact normal per node
   // Damping residual Jacobians at the start of the sub-step.
   struct DampingTerm {
     int rows = 0, k = 0;

@@ -1,9 +1,8 @@
 #include "sim_core/scene_picture.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace gw::sim {
 namespace {
@@ -30,9 +29,9 @@ void DrawView(const View& view, const VesselTree& vessel, const std::vector<Vec3
       const double r = 0.5 * (s.ra_mm + s.rb_mm);
       const int thickness = std::max(1, static_cast<int>(2 * r * view.scale) + (pass ? 0 : 3));
       const bool navigable = vessel.branches()[s.branch].navigable;
-      const cv::Scalar colour = pass ? (navigable ? cv::Scalar(235, 225, 215)
-                                                  : cv::Scalar(215, 215, 225))
-                                     : cv::Scalar(120, 110, 100);
+      const cv::Scalar colour =
+          pass ? (navigable ? cv::Scalar(235, 225, 215) : cv::Scalar(215, 215, 225))
+               : cv::Scalar(120, 110, 100);
       cv::line(*image, view.Map(s.a_mm), view.Map(s.b_mm), colour, thickness, cv::LINE_AA, 4);
     }
   }
@@ -49,8 +48,8 @@ void DrawView(const View& view, const VesselTree& vessel, const std::vector<Vec3
     cv::line(*image, view.Map(wire[k]), view.Map(wire[k + 1]), cv::Scalar(30, 30, 200), 2,
              cv::LINE_AA, 4);
   }
-  if (!wire.empty()) cv::circle(*image, view.Map(wire[0]), 3 * 16, cv::Scalar(0, 0, 255), -1,
-                                cv::LINE_AA, 4);
+  if (!wire.empty())
+    cv::circle(*image, view.Map(wire[0]), 3 * 16, cv::Scalar(0, 0, 255), -1, cv::LINE_AA, 4);
   const Vec3& ins = vessel.insertion().point_mm;
   cv::drawMarker(*image, cv::Point(view.Map(ins).x / 16, view.Map(ins).y / 16),
                  cv::Scalar(0, 140, 0), cv::MARKER_TRIANGLE_UP, 12, 2);
@@ -81,8 +80,8 @@ cv::Mat DrawScene(const VesselTree& vessel, const std::vector<Vec3>& wire_mm,
   DrawView(side, vessel, wire_mm, paths, markers, &image);
   cv::line(image, cv::Point(width_front, 0), cv::Point(width_front, height),
            cv::Scalar(180, 180, 180), 1);
-  cv::putText(image, title, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  cv::putText(image, title, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(40, 40, 40),
+              1, cv::LINE_AA);
   cv::putText(image, "frontal (x-z)", cv::Point(8, height - 6), cv::FONT_HERSHEY_SIMPLEX, 0.4,
               cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
   cv::putText(image, "lateral (y-z)", cv::Point(width_front + 8, height - 6),

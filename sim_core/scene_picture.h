@@ -3,7 +3,6 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-
 #include <string>
 #include <vector>
 
@@ -33,7 +32,7 @@ cv::Mat DrawScene(const VesselTree& vessel, const std::vector<Eigen::Vector3d>& 
                   const std::string& title, ScenePictureOptions options = {});
 // One wire and the tip's path.
 cv::Mat DrawScene(const VesselTree& vessel, const std::vector<Eigen::Vector3d>& wire_mm,
-                  const std::vector<Eigen::Vector3d>& tip_path_mm,
-                  const std::string& title, ScenePictureOptions options = {});
+                  const std::vector<Eigen::Vector3d>& tip_path_mm, const std::string& title,
+                  ScenePictureOptions options = {});
 
 }  // namespace gw::sim

@@ -6,13 +6,13 @@
 // (newton_step.h). Insertion: material nodes emerge from a clamped introducer at the
 // insertion point; the two outermost nodes outside are Dirichlet conditions (position,
 // tangent, base twist = commanded rotation). Inserted length stays within
-// [min_inserted_mm, max_inserted_length_mm]. A sub-step that fails (or whose Newton solve does not converge) is split in two, up to
-// three times; after that Step() throws SimulationError and the state is the last good one.
+// [min_inserted_mm, max_inserted_length_mm]. A sub-step that fails, or whose Newton solve ends
+// short of 10x its tolerance, is split in two, up to three times (the last level accepts what
+// Newton reached); a failure after that throws SimulationError, the state the last good one.
 // Deterministic: the same config, vessel and actions give the same trajectory bit for bit.
 #pragma once
 
 #include <Eigen/Core>
-
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -63,9 +63,9 @@ struct StepOutput {
   double t_s = 0;
   double inserted_mm = 0;
   double rotation_rad = 0;
-  std::vector<Eigen::Vector3d> shape_mm;          // free nodes, tip first
-  std::vector<Eigen::Vector3d> tracking_mm;       // every tracking spacing from the tip
-  std::vector<Eigen::Vector2d> tracking_image_mm; // (x, z) on the image plane rel. insertion
+  std::vector<Eigen::Vector3d> shape_mm;           // free nodes, tip first
+  std::vector<Eigen::Vector3d> tracking_mm;        // every tracking spacing from the tip
+  std::vector<Eigen::Vector2d> tracking_image_mm;  // (x, z) on the image plane rel. insertion
   Eigen::Vector3d tip_mm = Eigen::Vector3d::Zero();
   int tip_branch = -1;
   double max_contact_force_n = 0;
@@ -77,8 +77,8 @@ struct StepOutput {
 
 class Simulator {
  public:
-  Simulator(const gw::config::SimConfig& config, const VesselTree& vessel,
-            double control_period_s, ActionLimits limits = {});
+  Simulator(const gw::config::SimConfig& config, const VesselTree& vessel, double control_period_s,
+            ActionLimits limits = {});
 
   // Back to the initial state: initial inserted length, base angle 0, at rest.
   void Reset();
@@ -122,7 +122,7 @@ class Simulator {
   Eigen::Vector3d introducer_d1_;  // reference frame of edges on the introducer line
   Eigen::Matrix3d placement_;      // rest frame -> world, at base angle 0
   double min_inserted_mm_ = 0;
-  double angle_offset_ = 0;        // base angle at placement (twist angles are relative)
+  double angle_offset_ = 0;  // base angle at placement (twist angles are relative)
   int step_ = 0;
   int stalled_steps_ = 0;
   uint64_t clamped_actions_ = 0;

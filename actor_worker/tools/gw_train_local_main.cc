@@ -39,10 +39,9 @@ std::string DefaultRunDir() {
 
 int Run(const gw::deploy::CommandLine& cli) {
   gw::config::LearnerConfig learner;
-  if (gw::deploy::LoadProcessConfig(cli, "learner", &learner,
-                                    [&](gw::config::ConfigChecker& c) {
-                                      gw::learner::CheckLearnerConfig(learner, c);
-                                    }) == gw::deploy::ConfigAction::kPrinted) {
+  if (gw::deploy::LoadProcessConfig(cli, "learner", &learner, [&](gw::config::ConfigChecker& c) {
+        gw::learner::CheckLearnerConfig(learner, c);
+      }) == gw::deploy::ConfigAction::kPrinted) {
     return 0;
   }
   gw::config::ActorWorkerConfig actor;
@@ -50,21 +49,20 @@ int Run(const gw::deploy::CommandLine& cli) {
     gw::actor::CheckActorWorkerConfig(actor, c);
   });
   if (!google::protobuf::util::MessageDifferencer::Equals(learner.task(), actor.task())) {
-    throw UsageError("the task blocks of " + cli.Get("config") + " and " +
-                     cli.Get("actor-config") + " differ: learner and actors must run one task");
+    throw UsageError("the task blocks of " + cli.Get("config") + " and " + cli.Get("actor-config") +
+                     " differ: learner and actors must run one task");
   }
   const bool resume = cli.IsSet("resume");
   if (resume && cli.IsSet("run-dir")) throw UsageError("give --run-dir or --resume, not both");
-  const std::string run_dir = resume ? cli.Get("resume")
-                                     : (cli.IsSet("run-dir") ? cli.Get("run-dir") : DefaultRunDir());
+  const std::string run_dir =
+      resume ? cli.Get("resume") : (cli.IsSet("run-dir") ? cli.Get("run-dir") : DefaultRunDir());
   const gw::sim::VesselTree vessel = gw::sim::LoadVessel(learner.task().vessel());
 
   gw::actor::LocalTrainerOptions o;
   o.learner = learner;
   o.exploration.noise_sigma = actor.exploration().noise_sigma_fraction();
   o.exploration.random_action_probability = actor.exploration().random_action_probability();
-  o.environments = static_cast<int>(cli.GetInt(
-      "environments", 1, 64));
+  o.environments = static_cast<int>(cli.GetInt("environments", 1, 64));
   o.make_environment = [&](int index) {
     return gw::actor::MakeSimNavigationTask(actor.task(), actor.sim(), vessel,
                                             actor.seed() * 7777 + static_cast<uint64_t>(index + 1));

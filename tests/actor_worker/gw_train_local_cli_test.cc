@@ -56,9 +56,15 @@ class TrainLocalCli : public ::testing::Test {
     std::ofstream(dir_ + "/other_actor.pbtxt") << gw::config::ConfigToText(actor);
   }
   std::vector<std::string> Train(std::vector<std::string> extra) {
-    std::vector<std::string> argv{Bin("gw-train-local"), "--config", dir_ + "/learner.pbtxt",
-                                  "--actor-config", dir_ + "/actor.pbtxt", "--environments", "1",
-                                  "--progress-period-s", "1"};
+    std::vector<std::string> argv{Bin("gw-train-local"),
+                                  "--config",
+                                  dir_ + "/learner.pbtxt",
+                                  "--actor-config",
+                                  dir_ + "/actor.pbtxt",
+                                  "--environments",
+                                  "1",
+                                  "--progress-period-s",
+                                  "1"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return argv;
   }
@@ -119,9 +125,8 @@ TEST_F(TrainLocalCli, BadInputMeetsClearErrors) {
     EXPECT_NE(p.Output().find("holds no checkpoint"), std::string::npos) << p.Output();
   }
   {
-    t::ChildProcess p({Bin("gw-train-local"), "--config", dir_ + "/learner.pbtxt",
-                       "--actor-config", dir_ + "/other_actor.pbtxt", "--run-dir",
-                       dir_ + "/never"},
+    t::ChildProcess p({Bin("gw-train-local"), "--config", dir_ + "/learner.pbtxt", "--actor-config",
+                       dir_ + "/other_actor.pbtxt", "--run-dir", dir_ + "/never"},
                       dir_ + "/mismatch.log");
     EXPECT_EQ(p.WaitExit(60s), 2);
     EXPECT_NE(p.Output().find("task blocks"), std::string::npos) << p.Output();

@@ -1,11 +1,12 @@
 // NavigationTask against a scripted wire (exact frames, so every number is known): observation
 // layout and normalisation, the tracking delay's interpolation, success, and the outcome
 // classes; target sampling on the navigable centrelines.
+#include "actor_worker/navigation_task.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
 
-#include "actor_worker/navigation_task.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/sim_core/sim_fixtures.h"
 
@@ -90,8 +91,8 @@ TEST_F(NavigationTaskTest, ObservationLayoutAndNormalisation) {
   const Eigen::Vector3d target = vessel_.PointAlong(1, 40);
   GoalStep s = task.ResetWithTarget(target, 1);
   EXPECT_EQ(task.goal(), target.cast<float>());
-  EXPECT_TRUE(task.goal_input().isApprox(
-      task.NormalizeImage(wire_.ProjectToImage(target)).cast<float>()));
+  EXPECT_TRUE(
+      task.goal_input().isApprox(task.NormalizeImage(wire_.ProjectToImage(target)).cast<float>()));
   VectorF action(2);
   action << 0.5f, 1.0f;
   s = task.Step(action);

@@ -1,6 +1,6 @@
 // The hot paths allocate nothing once warm: a learner update (HER sampling, rate limiter, DDPG
-// update, Polyak) between two weight publications, and a batch-1 policy action. Counted by tests/support/allocation_counter
-// (a counting global operator new).
+// update, Polyak) between two weight publications, and a batch-1 policy action. Counted by
+// tests/support/allocation_counter (a counting global operator new).
 #include <gtest/gtest.h>
 
 #include "learner/learner.h"

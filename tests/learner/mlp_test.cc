@@ -1,12 +1,13 @@
 // Mlp and Adam: analytic gradients against central finite differences (in double precision
 // arithmetic on the float network's own parameters), dL/dx likewise, and Adam minimising a
 // quadratic to its known minimum.
+#include "learner/mlp.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "learner/adam.h"
-#include "learner/mlp.h"
 
 namespace gw::learner {
 namespace {
@@ -54,7 +55,9 @@ void CheckGradients(OutputActivation output) {
   }
 }
 
-TEST(Mlp, GradientsMatchFiniteDifferencesLinearOutput) { CheckGradients(OutputActivation::kLinear); }
+TEST(Mlp, GradientsMatchFiniteDifferencesLinearOutput) {
+  CheckGradients(OutputActivation::kLinear);
+}
 TEST(Mlp, GradientsMatchFiniteDifferencesTanhOutput) { CheckGradients(OutputActivation::kTanh); }
 
 TEST(Mlp, ShapeAndInitialisation) {

@@ -34,7 +34,8 @@ PolicySnapshot RandomSnapshot(std::mt19937_64* rng, const std::vector<int>& hidd
 void ExpectParity(const std::vector<int>& hidden) {
   std::mt19937_64 rng(5);
   const PolicySnapshot snapshot = RandomSnapshot(&rng, hidden);
-  const std::filesystem::path path = std::filesystem::path(gw::testing::MakeTempDir("onnx")) / "actor.onnx";
+  const std::filesystem::path path =
+      std::filesystem::path(gw::testing::MakeTempDir("onnx")) / "actor.onnx";
   ExportPolicyOnnx(snapshot, path, "test");
   cv::dnn::Net net = cv::dnn::readNetFromONNX(path.string());
   ASSERT_FALSE(net.empty());
