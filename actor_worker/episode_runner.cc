@@ -2,12 +2,11 @@
 
 #include <algorithm>
 
+#include "learner/uniform01.h"
+
 namespace gw::actor {
-namespace {
 
-double Uniform01(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 11) * 0x1.0p-53; }
-
-}  // namespace
+using gw::learner::Uniform01;
 
 gw::learner::Episode RunEpisode(GoalEnvironment* env, gw::learner::Policy* policy,
                                 const Exploration& exploration, bool evaluation,

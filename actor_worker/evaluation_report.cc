@@ -6,14 +6,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "learner/uniform01.h"
 #include "sim_core/scene_picture.h"
 
 namespace gw::actor {
+
+using gw::learner::Uniform01;
 namespace {
 
 using gw::learner::EpisodeOutcome;
-
-double Uniform01(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 11) * 0x1.0p-53; }
 
 void Accumulate(const BranchEvaluation& from, BranchEvaluation* to) {
   to->episodes += from.episodes;

@@ -5,14 +5,15 @@
 #include <stdexcept>
 
 #include "actor_worker/sim_wire_environment.h"
+#include "learner/uniform01.h"
 
 namespace gw::actor {
+
+using gw::learner::Uniform01;
 namespace {
 
 constexpr double kTrackerSpacingMm = 1.0;  // WireFrame's tracking point spacing
 constexpr size_t kKeptFrames = 16;         // ~2 s at 7.5 Hz: far beyond any drawn delay
-
-double Uniform01(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 

@@ -2,13 +2,9 @@
 
 #include <stdexcept>
 
+#include "learner/uniform01.h"
+
 namespace gw::learner {
-namespace {
-
-// [0, 1) from the raw engine output: identical on every standard library.
-double Uniform01(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 11) * 0x1.0p-53; }
-
-}  // namespace
 
 void TransitionBatch::Resize(const EpisodeDims& d, int b) {
   observations.resize(d.observation, b);

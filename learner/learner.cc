@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "learner/uniform01.h"
+
 namespace gw::learner {
 
 GoalReward GoalRewardFor(const gw::config::TaskConfig& task) {
@@ -51,9 +53,9 @@ std::string Learner::Ingest(const Episode& episode) {
   MatrixF goals(dims_.goal_input, t_count);
   const double p = sampler_.relabel_probability();
   for (int t = 0; t < t_count; ++t) {
-    const double u = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
+    const double u = Uniform01(&rng_);
     if (u < p) {
-      const double v = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
+      const double v = Uniform01(&rng_);
       const int future = t + 1 + static_cast<int>(v * (t_count - t));
       goals.col(t) = episode.achieved_goal_inputs.col(future);
     } else {

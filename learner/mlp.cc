@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "learner/uniform01.h"
+
 namespace gw::learner {
 
 std::vector<int> MlpShape::Widths() const {
@@ -39,7 +41,7 @@ Mlp::Mlp(const MlpShape& shape, std::mt19937_64* rng) : shape_(shape) {
   for (size_t l = 0; l < weights_.size(); ++l) {
     const double a = std::sqrt(6.0 / (w[l] + w[l + 1]));
     for (Eigen::Index i = 0; i < weights_[l].size(); ++i) {
-      const double u = static_cast<double>((*rng)() >> 11) * 0x1.0p-53;
+      const double u = Uniform01(rng);
       weights_[l].data()[i] = static_cast<float>((2 * u - 1) * a);
     }
   }
