@@ -61,7 +61,9 @@ NavigationTask::NavigationTask(const gw::config::TaskConfig& task, WireEnvironme
 
 gw::learner::EpisodeDims NavigationTask::dims() const {
   const int per_step = 2 * task_.tracking_points();
-  return {task_.observation_history() * per_step + 2 * task_.action_history(), 2, 3, 2};
+  const int manipulator = task_.observe_manipulator() ? 3 : 0;
+  return {task_.observation_history() * per_step + 2 * task_.action_history() + manipulator, 2, 3,
+          2};
 }
 
 Eigen::Vector2d NavigationTask::NormalizeImage(const Eigen::Vector2d& p) const {
@@ -171,6 +173,13 @@ GoalStep NavigationTask::Finish(bool reached) {
   for (const gw::learner::VectorF& a : last_actions_) {
     observation_.segment<2>(k) = a;
     k += 2;
+  }
+  if (task_.observe_manipulator()) {
+    // Inserted length in the same scale as the image coordinates: 0 at the insertion point,
+    // 1 at the larger half extent of the projected tree.
+    observation_[k++] = static_cast<float>(std::cos(frame_->base_angle_rad));
+    observation_[k++] = static_cast<float>(std::sin(frame_->base_angle_rad));
+    observation_[k++] = static_cast<float>(frame_->inserted_mm / image_half_extent_mm_.maxCoeff());
   }
   achieved_goal_ = frame_->tip_mm.cast<float>();
   achieved_goal_input_ = NormalizeImage(wire_->ProjectToImage(frame_->tip_mm)).cast<float>();

@@ -5,10 +5,12 @@
 //    with probability proportional to its length, then a uniform arc length).
 //  - Success: the 3-D tip within success_radius_mm of the target (GoalReward); the episode ends
 //    there or after max_episode_steps. Reward: step_reward per step, + success_reward on success.
-//  - Observation (width (H * P + A) * 2): the P tracking points (tip first, tracking_spacing_mm
-//    apart) of this step and the H - 1 steps before it as the tracker delivered them, i.e. each
-//    delayed by its own draw of the tracking delay, (x, z) on the image plane relative to the
-//    insertion point; then the last A actions ([-1, 1]).
+//  - Observation (width (H * P + A) * 2, + 3 with observe_manipulator): the P tracking points
+//    (tip first, tracking_spacing_mm apart) of this step and the H - 1 steps before it as the
+//    tracker delivered them, i.e. each delayed by its own draw of the tracking delay, (x, z) on
+//    the image plane relative to the insertion point; then the last A actions ([-1, 1]); then,
+//    if asked, the manipulator's base angle as (cos, sin) and its inserted length over the
+//    larger half extent (undelayed: the manipulator reads its own encoders).
 //  - Goal input: the target projected to the image plane the same way; achieved goal input:
 //    the tip, projected the same way (so a relabelled goal is exactly a target that lay there).
 //  - Normalisation of image coordinates to [-1, 1]: (0, 0) is the centre of the vessel tree's

@@ -22,6 +22,8 @@ void SimWireEnvironment::Fill(const gw::sim::StepOutput& out) {
   frame_.tip_mm = out.tip_mm;
   frame_.tip_branch = out.tip_branch;
   frame_.entangled = out.signals.entangled;
+  frame_.inserted_mm = out.inserted_mm;
+  frame_.base_angle_rad = out.rotation_rad;
 }
 
 const WireFrame& SimWireEnvironment::Reset() {

@@ -19,6 +19,8 @@ struct WireFrame {
   Eigen::Vector3d tip_mm = Eigen::Vector3d::Zero();
   int tip_branch = -1;
   bool entangled = false;
+  double inserted_mm = 0;     // wire length past the insertion point
+  double base_angle_rad = 0;  // accumulated base rotation since the reset
 };
 
 class WireEnvironment {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "tests/learner/learner_test_config.h"
@@ -31,6 +32,8 @@ class ScriptedWire : public WireEnvironment {
   const WireFrame& Reset() override {
     tip_ = vessel_.insertion().point_mm + Eigen::Vector3d(0, 0, 10);
     frame_.t_s = 0;
+    frame_.inserted_mm = 10;
+    frame_.base_angle_rad = 0;
     Fill();
     return frame_;
   }
@@ -38,6 +41,8 @@ class ScriptedWire : public WireEnvironment {
     tip_.z() += a.translation_mm_s * 0.1;
     tip_.x() += a.rotation_rad_s * 0.1;  // a lateral move, to see the action in the image
     frame_.t_s += 0.1;
+    frame_.inserted_mm += a.translation_mm_s * 0.1;
+    frame_.base_angle_rad += a.rotation_rad_s * 0.1;
     Fill();
     return frame_;
   }
@@ -116,6 +121,24 @@ TEST_F(NavigationTaskTest, ObservationLayoutAndNormalisation) {
   EXPECT_EQ(o[32], 0.0f);
   EXPECT_EQ(o[33], 0.0f);
   EXPECT_EQ(*s.achieved_goal, tip.cast<float>());
+}
+
+TEST_F(NavigationTaskTest, ManipulatorStateFollowsTheActionsUndelayed) {
+  gw::config::TaskConfig t = Task(true);
+  t.set_observe_manipulator(true);
+  NavigationTask task(t, &wire_, 1);
+  ASSERT_EQ(task.dims().observation, 3 * 5 * 2 + 2 * 2 + 3);
+  task.ResetWithTarget(vessel_.PointAlong(1, 60), 1);
+  VectorF action(2);
+  action << 0.5f, 1.0f;  // 0.314 rad and 1 mm per 0.1 s step
+  task.Step(action);
+  const GoalStep s = task.Step(action);
+  const VectorF& o = *s.observation;
+  const double angle_rad = 2 * 0.5 * 6.28 * 0.1;
+  const double extent_mm = task.image_half_extent_mm().maxCoeff();
+  EXPECT_NEAR(o[34], std::cos(angle_rad), 1e-6);
+  EXPECT_NEAR(o[35], std::sin(angle_rad), 1e-6);
+  EXPECT_NEAR(o[36], 12.0 / extent_mm, 1e-6);
 }
 
 TEST_F(NavigationTaskTest, TrackingDelayInterpolatesBetweenFrames) {
