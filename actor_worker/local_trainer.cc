@@ -13,8 +13,6 @@
 #include <thread>
 
 #include "learner/checkpoint.h"
-#include "learner/learning_curve.h"
-#include "learner/onnx_export.h"
 #include "sim_core/simulator.h"
 
 namespace gw::actor {
@@ -25,31 +23,6 @@ using gw::learner::Episode;
 using gw::learner::EpisodeOutcome;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-// A CSV file opened for appending; the header is written when the file is new.
-class CsvFile {
- public:
-  CsvFile(const std::filesystem::path& path, const std::string& header) {
-    const bool fresh = !std::filesystem::exists(path) || std::filesystem::file_size(path) == 0;
-    out_.open(path, std::ios::app);
-    if (!out_) throw std::runtime_error("cannot open " + path.string() + " for writing");
-    if (fresh) out_ << header << "\n";
-    out_.flush();
-  }
-  void Row(const std::string& row) {
-    out_ << row << "\n";
-    out_.flush();
-  }
-
- private:
-  std::ofstream out_;
-};
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 struct Job {
   bool evaluation = false;
@@ -72,7 +45,6 @@ class Trainer {
   void RecordEpisode(const Job& job, const Episode& e, const EpisodeSummary& s);
   void Checkpoint();
   void Progress(double wall_s, double period_s);
-  void RedrawCurve();
   gw::learner::checkpoint::Progress ProgressState(double wall_s);
   double WallS() const { return wall_offset_s_ + Seconds(Clock::now() - start_); }
 
@@ -93,9 +65,9 @@ class Trainer {
   EvaluationRound round_;
   std::deque<bool> recent_training_success_;
   double best_success_rate_ = 0;
+  double latest_success_rate_ = -1;
   LocalTrainingResult result_;
-  std::vector<std::pair<double, double>> curve_, train_curve_;  // (env steps, success)
-  std::unique_ptr<CsvFile> episodes_csv_, evaluations_csv_, metrics_csv_;
+  std::unique_ptr<gw::learner::RunDirectory> run_;
   // Loss accumulators of the learner thread (not shared).
   double loss_critic_ = 0, loss_actor_ = 0, q_mean_ = 0;
   int64_t loss_count_ = 0;
@@ -103,20 +75,12 @@ class Trainer {
 };
 
 void Trainer::Prepare() {
-  std::filesystem::create_directories(o_.run_dir / "checkpoints");
-  const auto config_path = o_.run_dir / "config.pbtxt";
-  if (!o_.resume || !std::filesystem::exists(config_path)) {
-    std::ofstream(config_path) << o_.effective_config_text;
-  }
+  run_ = std::make_unique<gw::learner::RunDirectory>(o_.run_dir, o_.resume,
+                                                     o_.effective_config_text);
   next_evaluation_at_ = o_.learner.evaluation().every_training_episodes();
-  if (o_.resume) {
-    const auto checkpoints = gw::learner::ListCheckpoints(o_.run_dir);
-    if (checkpoints.empty()) {
-      throw std::runtime_error("--resume: " + o_.run_dir.string() + " holds no checkpoint");
-    }
-    const auto c = gw::learner::ReadCheckpointFile(checkpoints.front());
-    gw::learner::RestoreCheckpoint(c, &learner_);
-    const auto& p = c.progress();
+  if (const auto c = run_->ReadNewestCheckpoint()) {
+    gw::learner::RestoreCheckpoint(*c, &learner_);
+    const auto& p = c->progress();
     training_episodes_ = training_started_ = p.training_episodes();
     evaluation_episodes_ = p.evaluation_episodes();
     training_env_steps_ = p.training_env_steps();
@@ -127,36 +91,9 @@ void Trainer::Prepare() {
     next_evaluation_at_ = std::max<int64_t>(p.next_evaluation_at_episode(), training_started_);
     result_.first_success_90_wall_s = p.first_success_90_wall_s();
     result_.first_success_90_env_steps = p.first_success_90_env_steps();
-    // Rounds of earlier invocations, for the curve.
-    std::ifstream in(o_.run_dir / "evaluations.csv");
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      std::stringstream row(line);
-      std::string cell;
-      std::vector<std::string> cells;
-      while (std::getline(row, cell, ',')) cells.push_back(cell);
-      if (cells.size() >= 6) curve_.emplace_back(std::stod(cells[1]), std::stod(cells[5]));
-    }
-    spdlog::info("resumed {} at {} updates, {} training episodes, {} env steps",
-                 checkpoints.front().string(), learner_.counters().updates, training_episodes_,
-                 training_env_steps_);
-  } else if (!gw::learner::ListCheckpoints(o_.run_dir).empty()) {
-    throw std::runtime_error(o_.run_dir.string() +
-                             " already holds checkpoints: pass --resume or choose a new run dir");
+    spdlog::info("resumed at {} updates, {} training episodes, {} env steps",
+                 learner_.counters().updates, training_episodes_, training_env_steps_);
   }
-  episodes_csv_ = std::make_unique<CsvFile>(
-      o_.run_dir / "episodes.csv",
-      "wall_s,kind,episode,outcome,steps,target,policy_version,rotation_sign_changes");
-  evaluations_csv_ = std::make_unique<CsvFile>(
-      o_.run_dir / "evaluations.csv",
-      "round,training_env_steps,training_episodes,updates,wall_s,success_rate,success,"
-      "wrong_branch,entanglement,timeout");
-  metrics_csv_ = std::make_unique<CsvFile>(
-      o_.run_dir / "metrics.csv",
-      "wall_s,training_env_steps,evaluation_env_steps,training_episodes,updates,replay_transitions,"
-      "env_steps_per_s,updates_per_s,critic_loss,actor_loss,q_mean,train_success_rate_100,"
-      "eval_success_rate,policy_version,rejected_episodes,failed_episodes");
 }
 
 Job Trainer::NextJob() {
@@ -184,10 +121,8 @@ void Trainer::RecordEpisode(const Job& job, const Episode& e, const EpisodeSumma
   std::lock_guard<std::mutex> lock(mutex_);
   const double wall = WallS();
   const int64_t index = job.evaluation ? ++evaluation_episodes_ : ++training_episodes_;
-  episodes_csv_->Row(Format(
-      "%.1f,%s,%lld,%s,%d,%s,%lld,%d", wall, job.evaluation ? "evaluation" : "training",
-      static_cast<long long>(index), gw::learner::OutcomeName(s.outcome), s.steps,
-      e.target_label.c_str(), static_cast<long long>(e.policy_version), s.rotation_sign_changes));
+  run_->RecordEpisode(wall, job.evaluation, index, s.outcome, s.steps, e.target_label,
+                      e.policy_version, s.rotation_sign_changes);
   if (!job.evaluation) {
     training_env_steps_ += s.steps;
     recent_training_success_.push_back(s.success);
@@ -201,23 +136,13 @@ void Trainer::RecordEpisode(const Job& job, const Episode& e, const EpisodeSumma
   round_.success_rate = static_cast<double>(round_.outcomes[0]) / round_done_;
   round_.updates = learner_.counters().updates;
   round_.wall_s = wall;
-  evaluations_csv_->Row(
-      Format("%lld,%lld,%lld,%lld,%.1f,%.4f,%d,%d,%d,%d", static_cast<long long>(round_.round),
-             static_cast<long long>(round_.training_env_steps),
-             static_cast<long long>(round_.training_episodes),
-             static_cast<long long>(round_.updates), round_.wall_s, round_.success_rate,
-             round_.outcomes[0], round_.outcomes[1], round_.outcomes[2], round_.outcomes[3]));
-  spdlog::info(
-      "evaluation round {}: success {:.1f} % ({} episodes; wrong branch {}, "
-      "entanglement {}, timeout {}) at {} env steps, {:.0f} s",
-      round_.round, 100 * round_.success_rate, round_done_, round_.outcomes[1], round_.outcomes[2],
-      round_.outcomes[3], round_.training_env_steps, wall);
+  run_->RecordRound(round_);
+  latest_success_rate_ = round_.success_rate;
   best_success_rate_ = std::max(best_success_rate_, round_.success_rate);
   if (round_.success_rate >= 0.9 && result_.first_success_90_wall_s < 0) {
     result_.first_success_90_wall_s = wall;
     result_.first_success_90_env_steps = round_.training_env_steps;
   }
-  curve_.emplace_back(static_cast<double>(round_.training_env_steps), round_.success_rate);
   result_.rounds.push_back(round_);
   open_round_ = -1;
   inbox_changed_.notify_all();
@@ -289,83 +214,41 @@ gw::learner::checkpoint::Progress Trainer::ProgressState(double wall_s) {
 }
 
 void Trainer::Checkpoint() {
-  const auto t0 = Clock::now();
-  const auto c = gw::learner::CaptureCheckpoint(learner_, ProgressState(WallS()),
-                                                o_.learner.checkpoint().include_replay());
-  const auto path = gw::learner::CheckpointPath(o_.run_dir, learner_.counters().updates);
-  gw::learner::WriteCheckpointFile(c, path);
-  gw::learner::PruneCheckpoints(o_.run_dir, o_.learner.checkpoint().keep_last());
-  result_.last_checkpoint = path;
-  spdlog::info("checkpoint {} ({:.1f} MB, {:.2f} s)", path.filename().string(),
-               std::filesystem::file_size(path) / 1e6, Seconds(Clock::now() - t0));
-}
-
-void Trainer::RedrawCurve() {
-  std::vector<std::pair<double, double>> curve, train;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    curve = curve_;
-    train = train_curve_;
-  }
-  gw::learner::CurveSeries eval{"evaluation success (150 noise-free episodes)", {}, {}, 0x1f77b4};
-  for (const auto& [x, y] : curve) {
-    eval.x.push_back(x);
-    eval.y.push_back(y);
-  }
-  gw::learner::CurveSeries training{
-      "training success (last 100 episodes, with noise)", {}, {}, 0xff7f0e};
-  for (const auto& [x, y] : train) {
-    training.x.push_back(x);
-    training.y.push_back(y);
-  }
-  gw::learner::PlotAxes axes{"gwnav: success rate over exploration steps",
-                             "training env steps",
-                             "success rate",
-                             0.0,
-                             1.0,
-                             0.9};
-  try {
-    gw::learner::DrawLearningCurve({eval, training}, axes, o_.run_dir / "learning_curve.png");
-  } catch (const std::exception& e) {
-    spdlog::warn("{}", e.what());
-  }
+  result_.last_checkpoint =
+      run_->WriteCheckpoint(learner_, ProgressState(WallS()),
+                            o_.learner.checkpoint().include_replay(),
+                            o_.learner.checkpoint().keep_last());
 }
 
 void Trainer::Progress(double wall_s, double period_s) {
   const gw::learner::LearnerCounters c = learner_.counters();
-  int64_t steps, eval_steps, episodes, failed;
-  double train_success = 0, eval_success = -1;
+  gw::learner::MetricsRow m;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    steps = training_env_steps_;
-    eval_steps = evaluation_env_steps_;
-    episodes = training_episodes_;
-    failed = failed_episodes_;
-    for (bool s : recent_training_success_) train_success += s;
-    if (!recent_training_success_.empty()) train_success /= recent_training_success_.size();
-    if (!curve_.empty()) eval_success = curve_.back().second;
-    train_curve_.emplace_back(static_cast<double>(steps), train_success);
+    m.training_env_steps = training_env_steps_;
+    m.evaluation_env_steps = evaluation_env_steps_;
+    m.training_episodes = training_episodes_;
+    m.failed_episodes = failed_episodes_;
+    for (bool s : recent_training_success_) m.train_success_rate_100 += s;
+    if (!recent_training_success_.empty()) {
+      m.train_success_rate_100 /= recent_training_success_.size();
+    }
+    m.eval_success_rate = latest_success_rate_;
   }
-  const double steps_per_s = (steps - last_steps_) / period_s;
-  const double updates_per_s = (c.updates - last_updates_) / period_s;
-  last_steps_ = steps;
+  m.wall_s = wall_s;
+  m.env_steps_per_s = (m.training_env_steps - last_steps_) / period_s;
+  m.updates_per_s = (c.updates - last_updates_) / period_s;
+  last_steps_ = m.training_env_steps;
   last_updates_ = c.updates;
   const double n = std::max<int64_t>(loss_count_, 1);
-  metrics_csv_->Row(
-      Format("%.1f,%lld,%lld,%lld,%lld,%lld,%.1f,%.1f,%.5f,%.5f,%.4f,%.3f,%.4f,%lld,%lld,%lld",
-             wall_s, static_cast<long long>(steps), static_cast<long long>(eval_steps),
-             static_cast<long long>(episodes), static_cast<long long>(c.updates),
-             static_cast<long long>(learner_.replay_transitions()), steps_per_s, updates_per_s,
-             loss_critic_ / n, loss_actor_ / n, q_mean_ / n, train_success, eval_success,
-             static_cast<long long>(c.policy_version), static_cast<long long>(c.rejected_episodes),
-             static_cast<long long>(failed)));
-  spdlog::info(
-      "{:.0f} s | env steps {} ({:.0f}/s) | updates {} ({:.1f}/s) | replay {} | "
-      "train success {:.0f} % | eval {} | Q {:.2f} | critic loss {:.4f}",
-      wall_s, steps, steps_per_s, c.updates, updates_per_s, learner_.replay_transitions(),
-      100 * train_success,
-      eval_success < 0 ? std::string("-") : Format("%.1f %%", 100 * eval_success), q_mean_ / n,
-      loss_critic_ / n);
+  m.updates = c.updates;
+  m.replay_transitions = learner_.replay_transitions();
+  m.critic_loss = loss_critic_ / n;
+  m.actor_loss = loss_actor_ / n;
+  m.q_mean = q_mean_ / n;
+  m.policy_version = c.policy_version;
+  m.rejected_episodes = c.rejected_episodes;
+  run_->RecordMetrics(m);
   loss_critic_ = loss_actor_ = q_mean_ = 0;
   loss_count_ = 0;
 }
@@ -406,7 +289,7 @@ LocalTrainingResult Trainer::Run() {
     if (Seconds(now - last_progress) >= o_.progress_period_s) {
       Progress(WallS(), Seconds(now - last_progress));
       last_progress = now;
-      RedrawCurve();
+      run_->RedrawCurve();
     }
     if (Seconds(now - last_checkpoint) >= o_.learner.checkpoint().every_s()) {
       Checkpoint();
@@ -439,11 +322,9 @@ LocalTrainingResult Trainer::Run() {
   for (const Episode& e : inbox_) learner_.Ingest(e);
   inbox_.clear();
   Progress(WallS(), std::max(1e-3, Seconds(Clock::now() - last_progress)));
-  RedrawCurve();
+  run_->RedrawCurve();
   Checkpoint();
-  const auto snapshot = learner_.CurrentPolicy();
-  gw::learner::ExportPolicyOnnx(*snapshot, o_.run_dir / "policy.onnx",
-                                "gwnav actor, policy version " + std::to_string(snapshot->version));
+  run_->ExportPolicy(*learner_.CurrentPolicy());
   result_.training_env_steps = training_env_steps_;
   result_.updates = learner_.counters().updates;
   result_.wall_s = WallS();

@@ -7,11 +7,10 @@
 // started, the next `episodes` episodes are noise-free evaluation episodes with the newest
 // policy; a round's success rate is reported when all of them have finished.
 //
-// Run directory: config.pbtxt (the effective config), metrics.csv (one row per progress
-// period), evaluations.csv (one row per round), episodes.csv (one row per episode),
-// learning_curve.png (redrawn after each round), checkpoints/ (every checkpoint.every_s and at
-// the end), policy.onnx (the final actor). Resuming continues from the newest checkpoint and
-// appends to the CSV files. A progress line is logged every progress_period_s.
+// Run directory: learner/run_directory.h (the learner process writes the same files);
+// checkpoints every checkpoint.every_s and at the end, the curve redrawn every progress period,
+// a progress line logged every progress_period_s. Resuming continues from the newest
+// checkpoint and appends to the CSV files.
 #pragma once
 
 #include <filesystem>
@@ -23,6 +22,7 @@
 #include "actor_worker/episode_runner.h"
 #include "actor_worker/goal_environment.h"
 #include "idl/config/learner.pb.h"
+#include "learner/run_directory.h"
 
 namespace gw::actor {
 
@@ -47,15 +47,7 @@ struct LocalTrainerOptions {
   uint64_t seed = 1;
 };
 
-struct EvaluationRound {
-  int64_t round = 0;
-  int64_t training_env_steps = 0;
-  int64_t training_episodes = 0;
-  int64_t updates = 0;
-  double wall_s = 0;
-  double success_rate = 0;
-  int outcomes[gw::learner::kOutcomeCount] = {};
-};
+using gw::learner::EvaluationRound;
 
 struct LocalTrainingResult {
   std::vector<EvaluationRound> rounds;  // of this invocation
