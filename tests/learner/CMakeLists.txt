@@ -7,3 +7,4 @@ gwnav_test(learner_allocation_test unit SOURCES learner_allocation_test.cc
            LIBS learner gwnav_allocation_counter)
 gwnav_test(point_mass_learning_test unit SOURCES point_mass_learning_test.cc
            LIBS gwnav_learning_test_support TIMEOUT 400)
+gwnav_test(wire_codec_test unit SOURCES wire_codec_test.cc LIBS learner)
