@@ -2,6 +2,7 @@
 # later), the episode runner with exploration, and the in-process trainer; the actor process
 # that streams episodes to the learner over DDS builds on the same classes.
 add_library(actor_worker STATIC
+  actor_node.cc
   actor_worker_config.cc
   episode_runner.cc
   evaluation_report.cc
@@ -19,3 +20,7 @@ target_compile_options(gw-train-local PRIVATE ${GWNAV_WARNINGS})
 add_executable(gw-eval tools/gw_eval_main.cc)
 target_link_libraries(gw-eval PRIVATE actor_worker)
 target_compile_options(gw-eval PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(gw-actor tools/gw_actor_main.cc)
+target_link_libraries(gw-actor PRIVATE actor_worker)
+target_compile_options(gw-actor PRIVATE ${GWNAV_WARNINGS})

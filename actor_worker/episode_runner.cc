@@ -10,15 +10,16 @@ using gw::learner::Uniform01;
 
 gw::learner::Episode RunEpisode(GoalEnvironment* env, gw::learner::Policy* policy,
                                 const Exploration& exploration, bool evaluation,
-                                std::mt19937_64* rng, EpisodeSummary* summary) {
+                                std::mt19937_64* rng, EpisodeSummary* summary,
+                                const std::atomic<bool>* abort) {
   const GoalStep first = env->Reset(rng);
-  return ContinueEpisode(env, first, policy, exploration, evaluation, rng, summary);
+  return ContinueEpisode(env, first, policy, exploration, evaluation, rng, summary, abort);
 }
 
 gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep step,
                                      gw::learner::Policy* policy, const Exploration& exploration,
                                      bool evaluation, std::mt19937_64* rng,
-                                     EpisodeSummary* summary) {
+                                     EpisodeSummary* summary, const std::atomic<bool>* abort) {
   const gw::learner::EpisodeDims d = env->dims();
   const int max_steps = env->max_episode_steps();
   gw::learner::Episode e;
@@ -43,6 +44,10 @@ gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep step,
     e.achieved_goal_inputs.col(t) = *step.achieved_goal_input;
     e.achieved_goals.col(t) = *step.achieved_goal;
     if (step.done || t == max_steps) break;
+    if (abort != nullptr && abort->load(std::memory_order_relaxed)) {
+      s.aborted = true;
+      break;
+    }
     const bool random =
         policy == nullptr ||
         (scale > 0 && Uniform01(rng) < exploration.random_action_probability * scale);

@@ -7,6 +7,7 @@
 // Without a policy (before the first weights) every action is random.
 #pragma once
 
+#include <atomic>
 #include <random>
 
 #include "actor_worker/goal_environment.h"
@@ -27,18 +28,22 @@ struct EpisodeSummary {
   // How often the rotation command changed sign, per second of the episode (the paper's
   // "wiggle"); needs the control period.
   int rotation_sign_changes = 0;
+  bool aborted = false;  // ended early because *abort was set; not an episode to use
 };
 
-// Runs to the end of the episode. `policy` may be null (random actions). Throws what the
-// environment throws (e.g. gw::sim::SimulationError).
+// Runs to the end of the episode, or until *abort becomes true (checked every step; a process
+// stopping mid-episode). `policy` may be null (random actions). Throws what the environment
+// throws (e.g. gw::sim::SimulationError).
 gw::learner::Episode RunEpisode(GoalEnvironment* env, gw::learner::Policy* policy,
                                 const Exploration& exploration, bool evaluation,
-                                std::mt19937_64* rng, EpisodeSummary* summary);
+                                std::mt19937_64* rng, EpisodeSummary* summary,
+                                const std::atomic<bool>* abort = nullptr);
 
 // The same from a prepared first step (after a Reset the caller made, e.g. with a chosen goal).
 gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep first,
                                      gw::learner::Policy* policy, const Exploration& exploration,
                                      bool evaluation, std::mt19937_64* rng,
-                                     EpisodeSummary* summary);
+                                     EpisodeSummary* summary,
+                                     const std::atomic<bool>* abort = nullptr);
 
 }  // namespace gw::actor

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "actor_worker/sim_wire_environment.h"
+#include "learner/learner.h"
 #include "learner/uniform01.h"
 
 namespace gw::actor {
@@ -60,10 +61,7 @@ NavigationTask::NavigationTask(const gw::config::TaskConfig& task, WireEnvironme
 }
 
 gw::learner::EpisodeDims NavigationTask::dims() const {
-  const int per_step = 2 * task_.tracking_points();
-  const int manipulator = task_.observe_manipulator() ? 3 : 0;
-  return {task_.observation_history() * per_step + 2 * task_.action_history() + manipulator, 2, 3,
-          2};
+  return gw::learner::TaskEpisodeDims(task_);
 }
 
 Eigen::Vector2d NavigationTask::NormalizeImage(const Eigen::Vector2d& p) const {

@@ -24,17 +24,25 @@ set(learner_sources
   checkpoint.cc
   ddpg.cc
   episode.cc
+  episode_chunks.cc
   her_sampler.cc
   learner.cc
   learner_config.cc
+  learner_node.cc
   mlp.cc
   normalizer.cc
   onnx_export.cc
   policy.cc
+  policy_weights.cc
   rate_limiter.cc
   replay_buffer.cc
-  learning_curve.cc)
+  learning_curve.cc
+  run_directory.cc)
 add_library(learner STATIC ${learner_sources} ${learner_proto_sources})
 target_include_directories(learner PUBLIC ${CMAKE_SOURCE_DIR} ${GWNAV_PROTO_OUT})
 target_link_libraries(learner PUBLIC idl_config idl deploy Eigen3::Eigen ${OpenCV_LIBS})
 set_source_files_properties(${learner_sources} PROPERTIES COMPILE_OPTIONS "${GWNAV_WARNINGS}")
+
+add_executable(gw-learner tools/gw_learner_main.cc)
+target_link_libraries(gw-learner PRIVATE learner)
+target_compile_options(gw-learner PRIVATE ${GWNAV_WARNINGS})

@@ -10,6 +10,19 @@ GoalReward GoalRewardFor(const gw::config::TaskConfig& task) {
   return {task.success_radius_mm(), task.step_reward(), task.success_reward()};
 }
 
+EpisodeDims TaskEpisodeDims(const gw::config::TaskConfig& task) {
+  const int tracking = task.observation_history() * task.tracking_points() * 2;
+  const int manipulator = task.observe_manipulator() ? 3 : 0;
+  return {tracking + 2 * task.action_history() + manipulator, 2, 3, 2};
+}
+
+void TaskActionLimits(const gw::config::TaskConfig& task, VectorF* low, VectorF* high) {
+  *high = VectorF(2);
+  (*high) << static_cast<float>(task.max_rotation_speed_rad_s()),
+      static_cast<float>(task.max_translation_speed_mm_s());
+  *low = -*high;
+}
+
 Learner::Learner(const gw::config::LearnerConfig& config, const EpisodeDims& dims,
                  const VectorF& action_low, const VectorF& action_high)
     : config_(config),

@@ -88,5 +88,11 @@ class Learner {
 
 // The goal reward a task config defines.
 GoalReward GoalRewardFor(const gw::config::TaskConfig& task);
+// The episode dimensions of the navigation task a config defines (actor_worker/navigation_task.h
+// lays the observation out): observation = history x tracking points x 2 + action history x 2
+// (+ 3 with observe_manipulator), goal input 2 (image plane), goal 3 (mm), action 2.
+EpisodeDims TaskEpisodeDims(const gw::config::TaskConfig& task);
+// Physical action limits: +-max rotation speed (rad/s), +-max translation speed (mm/s).
+void TaskActionLimits(const gw::config::TaskConfig& task, VectorF* low, VectorF* high);
 
 }  // namespace gw::learner

@@ -23,6 +23,7 @@
 #include "deploy/runtime/shutdown_signal.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/learner.pb.h"
+#include "learner/learner.h"
 #include "learner/learner_config.h"
 #include "sim_core/vessel_file.h"
 
@@ -67,11 +68,7 @@ int Run(const gw::deploy::CommandLine& cli) {
     return gw::actor::MakeSimNavigationTask(actor.task(), actor.sim(), vessel,
                                             actor.seed() * 7777 + static_cast<uint64_t>(index + 1));
   };
-  o.action_low = gw::learner::VectorF(2);
-  o.action_high = gw::learner::VectorF(2);
-  o.action_low << -learner.task().max_rotation_speed_rad_s(),
-      -learner.task().max_translation_speed_mm_s();
-  o.action_high = -o.action_low;
+  gw::learner::TaskActionLimits(learner.task(), &o.action_low, &o.action_high);
   o.run_dir = run_dir;
   o.resume = resume;
   o.effective_config_text = "# learner\n" + gw::config::ConfigToText(learner) +

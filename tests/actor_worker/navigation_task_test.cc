@@ -67,6 +67,7 @@ class ScriptedWire : public WireEnvironment {
 gw::config::TaskConfig Task(bool delay) {
   gw::config::TaskConfig t = gw::testing::DefaultLearnerConfig().task();
   t.mutable_tracking_delay()->set_enabled(delay);
+  t.set_observe_manipulator(false);  // the paper's layout; one test below adds the manipulator
   return t;
 }
 

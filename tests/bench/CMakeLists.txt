@@ -11,3 +11,7 @@ target_compile_options(sim_bench PRIVATE ${GWNAV_WARNINGS})
 add_executable(learner_bench learner_bench.cc)
 target_link_libraries(learner_bench PRIVATE learner deploy)
 target_compile_options(learner_bench PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(ingest_bench ingest_bench.cc)
+target_link_libraries(ingest_bench PRIVATE learner deploy)
+target_compile_options(ingest_bench PRIVATE ${GWNAV_WARNINGS})

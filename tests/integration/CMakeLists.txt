@@ -29,3 +29,16 @@ set_tests_properties(loopback_only_test PROPERTIES
   LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77
   ENVIRONMENT "GWNAV_TEST_DOMAIN=${netns_domain};GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml"
   ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")
+
+# The distributed actor-learner as processes (gw-learner, gw-actor), and the local cluster
+# script that supervises them.
+gwnav_test(distributed_training_test integration SOURCES distributed_training_test.cc
+           LIBS idl idl_config deploy TIMEOUT 400)
+add_dependencies(distributed_training_test gw-learner gw-actor)
+# Serial: it compares /dev/shm before and after.
+gwnav_allocate_domain(cluster_script_domain)
+add_test(NAME cluster_script_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_script_test.sh)
+set_tests_properties(cluster_script_test PROPERTIES
+  LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "GWNAV_TEST_DOMAIN=${cluster_script_domain};GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml;GWNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GWNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+  ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")

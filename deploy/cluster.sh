@@ -1,0 +1,242 @@
+#!/usr/bin/env bash
+# A local training cluster: one gw-learner and N gw-actor processes on one DDS domain,
+# supervised, loopback-only unless the configs choose another transport profile.
+#
+# Usage:
+#   deploy/cluster.sh up     [--actors N] [--config F] [--actor-config F] [--run-dir D]
+#                            [--domain ID] [--max-wall-s S] [--stop-at-success R]
+#   deploy/cluster.sh down   --run-dir D
+#   deploy/cluster.sh status --run-dir D
+#   deploy/cluster.sh logs   --run-dir D [--follow]
+#
+# up runs in the foreground: it starts the learner and the actors (defaults: 15 actors, the
+# built-in porcine liver model of deploy/config/*.pbtxt, run dir runs/cluster-<time>, domain 0),
+# restarts a process that dies with a back-off (1 s doubling to 30 s), keeps one log per
+# process in D/logs/, and prints a status line every 5 s. A run dir that already holds
+# checkpoints is resumed. Ctrl-C (or `down` from another shell) stops it cleanly: SIGTERM to
+# every process, the learner's final checkpoint, no process and no /dev/shm file left behind.
+# Exit codes: 0 stopped cleanly, 1 a process could not be started or stopped, 2 usage.
+set -euo pipefail
+
+repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bin_dir=${GWNAV_BIN_DIR:-$repo_root/build/bin}
+
+usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+die_usage() { echo "cluster.sh: $*" >&2; usage >&2; exit 2; }
+log() { printf '[cluster %s] %s\n' "$(date +%H:%M:%S)" "$*"; }
+
+command=${1:-}
+[[ -n "$command" ]] || die_usage "no command (up, down, status, logs)"
+shift
+
+actors=15
+config="$repo_root/deploy/config/learner.pbtxt"
+actor_config="$repo_root/deploy/config/actor_worker.pbtxt"
+run_dir=""
+domain=0
+max_wall_s=""
+stop_at_success=""
+follow=0
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --actors) actors=${2:-}; shift 2 ;;
+    --config) config=${2:-}; shift 2 ;;
+    --actor-config) actor_config=${2:-}; shift 2 ;;
+    --run-dir) run_dir=${2:-}; shift 2 ;;
+    --domain) domain=${2:-}; shift 2 ;;
+    --max-wall-s) max_wall_s=${2:-}; shift 2 ;;
+    --stop-at-success) stop_at_success=${2:-}; shift 2 ;;
+    --follow) follow=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) die_usage "unknown argument '$1'" ;;
+  esac
+done
+
+[[ "$actors" =~ ^[0-9]+$ && "$actors" -ge 1 && "$actors" -le 200 ]] ||
+  die_usage "--actors expects an integer in 1..200, got '$actors'"
+[[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]] ||
+  die_usage "--domain expects an integer in 0..232, got '$domain'"
+
+alive() { [[ -n "${1:-}" ]] && kill -0 "$1" 2>/dev/null; }
+pid_of() { [[ -f "$1" ]] && cat "$1" || true; }
+
+# ---- down / status / logs: act on a running (or finished) cluster's run dir ----------------
+need_run_dir() {
+  [[ -n "$run_dir" ]] || die_usage "$command needs --run-dir D"
+  [[ -d "$run_dir/cluster" ]] || { echo "cluster.sh: $run_dir is not a cluster run dir (no cluster/)" >&2; exit 2; }
+}
+
+stop_pids() {  # SIGTERM, wait up to $1 s, then SIGKILL what is left
+  local wait_s=$1; shift
+  local pids=("$@") p
+  for p in "${pids[@]}"; do alive "$p" && kill -TERM "$p" 2>/dev/null || true; done
+  local deadline=$((SECONDS + wait_s))
+  while (( SECONDS < deadline )); do
+    local any=0
+    for p in "${pids[@]}"; do alive "$p" && any=1; done
+    (( any )) || return 0
+    sleep 0.2
+  done
+  for p in "${pids[@]}"; do
+    if alive "$p"; then log "pid $p did not stop in ${wait_s} s: SIGKILL"; kill -KILL "$p" 2>/dev/null || true; fi
+  done
+}
+
+clean_shm() {
+  # Shared-memory segments of crashed participants (Fast DDS's own tool removes only unused ones).
+  if command -v fastdds >/dev/null 2>&1; then fastdds shm clean >/dev/null 2>&1 || true; fi
+}
+
+case "$command" in
+  down)
+    need_run_dir
+    supervisor=$(pid_of "$run_dir/cluster/supervisor.pid")
+    if alive "$supervisor"; then
+      log "stopping the cluster of $run_dir (supervisor pid $supervisor)"
+      kill -TERM "$supervisor"
+      for _ in $(seq 1 600); do alive "$supervisor" || break; sleep 0.1; done
+    fi
+    # Whatever the supervisor left (it was killed, or it is stuck).
+    mapfile -t left < <(cat "$run_dir"/cluster/*.pid 2>/dev/null || true)
+    stop_pids 30 "${left[@]}"
+    rm -f "$run_dir"/cluster/*.pid
+    clean_shm
+    log "stopped"
+    exit 0 ;;
+  status)
+    need_run_dir
+    supervisor=$(pid_of "$run_dir/cluster/supervisor.pid")
+    alive "$supervisor" && echo "supervisor: running (pid $supervisor)" || echo "supervisor: not running"
+    learner=$(pid_of "$run_dir/cluster/learner.pid")
+    alive "$learner" && echo "learner: running (pid $learner)" || echo "learner: not running"
+    n=0; up=0
+    for f in "$run_dir"/cluster/actor-*.pid; do
+      [[ -f "$f" ]] || continue
+      n=$((n + 1)); alive "$(cat "$f")" && up=$((up + 1))
+    done
+    echo "actors: $up of $n running"
+    if [[ -f "$run_dir/metrics.csv" ]]; then
+      echo "latest metrics (metrics.csv):"
+      head -1 "$run_dir/metrics.csv"; tail -1 "$run_dir/metrics.csv"
+    fi
+    exit 0 ;;
+  logs)
+    need_run_dir
+    if (( follow )); then exec tail -n 20 -F "$run_dir"/logs/*.log; fi
+    tail -n 20 "$run_dir"/logs/*.log
+    exit 0 ;;
+  up) ;;
+  *) die_usage "unknown command '$command'" ;;
+esac
+
+# ---- up ------------------------------------------------------------------------------------
+for exe in gw-learner gw-actor; do
+  [[ -x "$bin_dir/$exe" ]] || { echo "cluster.sh: $bin_dir/$exe is missing: run deploy/setup.sh first" >&2; exit 1; }
+done
+[[ -f "$config" ]] || die_usage "--config: no file '$config'"
+[[ -f "$actor_config" ]] || die_usage "--actor-config: no file '$actor_config'"
+[[ -n "$run_dir" ]] || run_dir="runs/cluster-$(date +%Y%m%d-%H%M%S)"
+mkdir -p "$run_dir/logs" "$run_dir/cluster"
+run_dir=$(cd "$run_dir" && pwd)
+config=$(cd "$(dirname "$config")" && pwd)/$(basename "$config")
+actor_config=$(cd "$(dirname "$actor_config")" && pwd)/$(basename "$actor_config")
+
+old=$(pid_of "$run_dir/cluster/supervisor.pid")
+if alive "$old"; then echo "cluster.sh: a cluster already runs in $run_dir (pid $old)" >&2; exit 1; fi
+echo $$ > "$run_dir/cluster/supervisor.pid"
+
+# Catch a config error before anything starts (both print file:line:col messages).
+"$bin_dir/gw-learner" --config "$config" --print-config >/dev/null
+"$bin_dir/gw-actor" --config "$actor_config" --actor-id 0 --print-config >/dev/null
+
+learner_args=(--config "$config" --domain "$domain" --progress-period-s 5)
+[[ -n "$max_wall_s" ]] && learner_args+=(--max-wall-s "$max_wall_s")
+[[ -n "$stop_at_success" ]] && learner_args+=(--stop-at-success "$stop_at_success")
+
+has_checkpoint() { compgen -G "$run_dir/checkpoints/*.gwck" >/dev/null; }
+
+declare -A pid backoff next_start
+start_learner() {
+  local mode=(--run-dir "$run_dir")
+  has_checkpoint && mode=(--resume "$run_dir")
+  "$bin_dir/gw-learner" "${learner_args[@]}" "${mode[@]}" >>"$run_dir/logs/learner.log" 2>&1 &
+  pid[learner]=$!
+  echo "${pid[learner]}" > "$run_dir/cluster/learner.pid"
+  log "learner started (pid ${pid[learner]}, ${mode[0]} $run_dir)"
+}
+start_actor() {
+  local i=$1
+  "$bin_dir/gw-actor" --config "$actor_config" --domain "$domain" --actor-id "$i" \
+    >>"$run_dir/logs/actor-$i.log" 2>&1 &
+  pid[actor-$i]=$!
+  echo "${pid[actor-$i]}" > "$run_dir/cluster/actor-$i.pid"
+}
+
+stopping=0
+shutdown() {
+  stopping=1
+  log "stopping: SIGTERM to the actors and the learner (final checkpoint)"
+  local actor_pids=() k
+  for k in "${!pid[@]}"; do [[ $k == actor-* ]] && actor_pids+=("${pid[$k]}"); done
+  stop_pids 20 "${actor_pids[@]}"
+  stop_pids 120 "${pid[learner]:-}"
+  rm -f "$run_dir"/cluster/*.pid
+  clean_shm
+  log "stopped; resume with: deploy/cluster.sh up --run-dir $run_dir"
+  exit 0
+}
+trap shutdown INT TERM
+
+log "run dir $run_dir, domain $domain, $actors actors, logs in $run_dir/logs/"
+start_learner
+for ((i = 0; i < actors; i++)); do start_actor "$i"; backoff[actor-$i]=1; next_start[actor-$i]=0; done
+backoff[learner]=1; next_start[learner]=0
+log "$actors actors started"
+
+status_line() {
+  local live=0 k
+  for k in "${!pid[@]}"; do [[ $k == actor-* ]] && alive "${pid[$k]}" && live=$((live + 1)); done
+  local row
+  row=$(tail -n 1 "$run_dir/metrics.csv" 2>/dev/null || true)
+  if [[ -z "$row" || "$row" == wall_s* ]]; then
+    log "actors $live/$actors running | learner starting"
+    return
+  fi
+  # metrics.csv: wall_s,training_env_steps,...,env_steps_per_s(7),updates_per_s(8),...,eval(13)
+  IFS=, read -r wall steps _ episodes updates replay sps ups _ _ _ train eval _ <<<"$row"
+  local eval_text="-"
+  [[ "$eval" != -1* ]] && eval_text=$(awk -v e="$eval" 'BEGIN { printf "%.1f %%", 100 * e }')
+  log "$(printf 'success %s | env steps %s (%s/s) | updates %s (%s/s) | replay %s | actors %d/%d' \
+    "$eval_text" "$steps" "$sps" "$updates" "$ups" "$replay" "$live" "$actors")"
+}
+
+last_status=$SECONDS
+while true; do
+  now=$SECONDS
+  for k in "${!pid[@]}"; do
+    [[ -z "${pid[$k]}" ]] && continue  # waiting for its restart
+    alive "${pid[$k]}" && continue
+    (( stopping )) && continue
+    rc=0; wait "${pid[$k]}" 2>/dev/null || rc=$?
+    if [[ $k == learner && $rc -eq 0 ]]; then
+      # It reached a stop condition (--max-wall-s, --stop-at-success): the run is over.
+      log "the learner finished (exit 0)"
+      shutdown
+    fi
+    if (( ${next_start[$k]} == 0 )); then
+      next_start[$k]=$((now + ${backoff[$k]}))
+      log "$k (pid ${pid[$k]}) ended with status $rc: restart in ${backoff[$k]} s (log $run_dir/logs/$k.log)"
+      pid[$k]=""  # not alive: waits for its restart time
+    fi
+  done
+  for k in "${!next_start[@]}"; do
+    if (( ${next_start[$k]} > 0 && now >= ${next_start[$k]} )); then
+      next_start[$k]=0
+      backoff[$k]=$(( ${backoff[$k]} * 2 > 30 ? 30 : ${backoff[$k]} * 2 ))
+      if [[ $k == learner ]]; then start_learner; else start_actor "${k#actor-}"; log "$k restarted (pid ${pid[$k]})"; fi
+    fi
+  done
+  if (( now - last_status >= 5 )); then status_line; last_status=$now; fi
+  sleep 1 &
+  wait $! || true
+done

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# deploy/cluster.sh as a user runs it: `up` with two actors on a small config starts the learner
+# and the actors and prints status lines; `status` sees them; `down` stops everything with a
+# final checkpoint and leaves no process and no /dev/shm file behind. Bounded: every wait has a
+# deadline, and an exit trap kills whatever it started.
+set -euo pipefail
+
+repo=${GWNAV_SOURCE_DIR:?GWNAV_SOURCE_DIR not set}
+domain=${GWNAV_TEST_DOMAIN:?GWNAV_TEST_DOMAIN not set}
+tmp=$(mktemp -d /tmp/gwnav_cluster_script.XXXXXX)
+run="$tmp/run"
+up_pid=""
+
+cleanup() {
+  [[ -n "$up_pid" ]] && kill -KILL "$up_pid" 2>/dev/null || true
+  for f in "$run"/cluster/*.pid; do [[ -f "$f" ]] && kill -KILL "$(cat "$f")" 2>/dev/null || true; done
+  [[ -n "${KEEP_TMP:-}" ]] || rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; echo "--- up.log" >&2; cat "$tmp/up.log" >&2 || true; exit 1; }
+wait_for() {  # wait_for SECONDS FILE TEXT
+  local deadline=$((SECONDS + $1))
+  while (( SECONDS < deadline )); do grep -q -- "$3" "$2" 2>/dev/null && return 0; sleep 0.2; done
+  return 1
+}
+
+small() {
+  sed -e 's/^\(  max_episode_steps:\) 300/\1 30/' \
+      -e 's/hidden_units: \[256, 256, 256\]/hidden_units: [32, 32]/' \
+      -e 's/^\(  min_size_to_sample:\) [0-9]*/\1 100/' \
+      -e 's/^\(  every_training_episodes:\) [0-9]*/\1 6/' \
+      -e 's/^\(  episodes:\) [0-9]*/\1 6/' \
+      -e 's/^\(  every_s:\) [0-9]*/\1 2/' "$1"
+}
+small "$repo/deploy/config/learner.pbtxt" > "$tmp/learner.pbtxt"
+small "$repo/deploy/config/actor_worker.pbtxt" > "$tmp/actor.pbtxt"
+
+shm_before=$(ls /dev/shm | sort)
+
+"$repo/deploy/cluster.sh" up --actors 2 --config "$tmp/learner.pbtxt" \
+  --actor-config "$tmp/actor.pbtxt" --run-dir "$run" --domain "$domain" > "$tmp/up.log" 2>&1 &
+up_pid=$!
+
+wait_for 30 "$tmp/up.log" "2 actors started" || fail "the actors did not start"
+wait_for 90 "$tmp/up.log" "actors 2/2" || fail "no status line with both actors"
+wait_for 90 "$tmp/up.log" "success [0-9]" || fail "no evaluation round in the status lines"
+"$repo/deploy/cluster.sh" status --run-dir "$run" > "$tmp/status.txt"
+grep -q "actors: 2 of 2 running" "$tmp/status.txt" || { cat "$tmp/status.txt"; fail "status"; }
+grep -q "learner: running" "$tmp/status.txt" || { cat "$tmp/status.txt"; fail "status"; }
+"$repo/deploy/cluster.sh" logs --run-dir "$run" > "$tmp/logs.txt"
+grep -q "learner.log <==" "$tmp/logs.txt" && grep -q "\[gw-learner\]" "$tmp/logs.txt" || fail "logs does not show the learner's log"
+
+pids=$(cat "$run"/cluster/*.pid)
+"$repo/deploy/cluster.sh" down --run-dir "$run" > "$tmp/down.log" 2>&1 || fail "down failed"
+for _ in $(seq 1 100); do kill -0 "$up_pid" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$up_pid" 2>/dev/null && fail "the supervisor still runs after down"
+wait "$up_pid" || fail "up exited with an error status after down"
+up_pid=""
+for p in $pids; do kill -0 "$p" 2>/dev/null && fail "process $p still runs after down"; done
+ls "$run"/checkpoints/*.gwck > /dev/null || fail "no final checkpoint"
+grep -q "stop requested: writing a final checkpoint" "$run/logs/learner.log" || fail "the learner did not stop cleanly"
+[[ -f "$run/learning_curve.png" && -f "$run/policy.onnx" ]] || fail "no curve or policy"
+# New files only: down may also clean segments that crashed processes left before this test.
+new_shm=$(comm -13 <(echo "$shm_before") <(ls /dev/shm | sort))
+[[ -z "$new_shm" ]] || fail "left in /dev/shm: $new_shm"
+echo "PASS: up, status, logs, down; no process and no /dev/shm file left"

@@ -1,0 +1,237 @@
+// The distributed actor-learner on loopback DDS, as processes: gw-learner and three gw-actor on a
+// small config (liver model, 30-step episodes, small networks, evaluation every 6 episodes).
+// One cluster goes through the scenarios in order:
+//   1. episodes flow, weight versions grow and reach every actor, evaluation rounds finish;
+//   2. an actor killed with SIGKILL is noticed as lost; restarted, it rejoins with the newest
+//      weights;
+//   3. malformed chunks (wrong dimensions, NaN) written by this test are refused and counted,
+//      and the learner goes on;
+//   4. the learner killed with SIGKILL and started with --resume continues from its last
+//      checkpoint with the replay it held then, and the running actors reconnect by themselves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <thread>
+
+#include "idl/config/actor_worker.pb.h"
+#include "idl/config/config_loader.h"
+#include "idl/config/learner.pb.h"
+#include "idl/dds/participant.h"
+#include "tests/support/child_process.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace t = gw::testing;
+namespace wire = gw::rl::v1;
+
+std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + name; }
+std::string Source(const std::string& rel) {
+  const char* s = std::getenv("GWNAV_SOURCE_DIR");
+  return std::string(s ? s : ".") + "/" + rel;
+}
+
+template <class Pred>
+bool Eventually(std::chrono::milliseconds timeout, Pred pred) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return pred();
+}
+
+// The last number captured by `pattern` (one group) in `text`; -1 if none.
+int64_t LastMatch(const std::string& text, const std::string& pattern) {
+  const std::regex re(pattern);
+  int64_t last = -1;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
+       ++it) {
+    last = std::stoll((*it)[1].str());
+  }
+  return last;
+}
+
+class DistributedTraining : public ::testing::Test {
+ protected:
+  static constexpr int kActors = 3;
+
+  void SetUp() override {
+    dir_ = t::MakeTempDir("distributed");
+    run_ = dir_ + "/run";
+    gw::config::LearnerConfig learner;
+    gw::config::LoadConfigFile(Source("deploy/config/learner.pbtxt"), &learner);
+    gw::config::ActorWorkerConfig actor;
+    gw::config::LoadConfigFile(Source("deploy/config/actor_worker.pbtxt"), &actor);
+    for (gw::config::TaskConfig* task : {learner.mutable_task(), actor.mutable_task()}) {
+      task->set_max_episode_steps(30);
+    }
+    for (auto* net : {learner.mutable_actor(), learner.mutable_critic()}) {
+      net->clear_hidden_units();
+      net->add_hidden_units(32);
+      net->add_hidden_units(32);
+    }
+    learner.mutable_ddpg()->set_batch_size(32);
+    learner.mutable_replay()->set_capacity(50000);
+    learner.mutable_replay()->set_min_size_to_sample(100);
+    learner.mutable_rate_limiter()->set_samples_per_insert(4);
+    learner.mutable_rate_limiter()->set_error_buffer(2000);
+    learner.mutable_evaluation()->set_every_training_episodes(6);
+    learner.mutable_evaluation()->set_episodes(6);
+    learner.mutable_checkpoint()->set_every_s(2);
+    learner.set_publish_weights_every_updates(5);
+    learner.set_stats_period_s(0.25);
+    actor.set_status_period_s(0.2);
+    std::ofstream(dir_ + "/learner.pbtxt") << gw::config::ConfigToText(learner);
+    std::ofstream(dir_ + "/actor.pbtxt") << gw::config::ConfigToText(actor);
+
+    gw::dds::ParticipantOptions options;
+    options.domain_id = static_cast<uint32_t>(t::TestDomain());
+    options.name = "test-monitor";
+    participant_ = std::make_unique<gw::dds::Participant>(options);
+    stats_reader_.emplace(participant_->MakeReader<wire::TrainingStats>());
+    status_reader_.emplace(participant_->MakeReader<wire::ActorStatus>());
+  }
+
+  std::unique_ptr<t::ChildProcess> StartLearner(bool resume, const std::string& log) {
+    return std::make_unique<t::ChildProcess>(
+        std::vector<std::string>{Bin("gw-learner"), "--config", dir_ + "/learner.pbtxt",
+                                 "--domain", std::to_string(t::TestDomain()),
+                                 resume ? "--resume" : "--run-dir", run_, "--progress-period-s",
+                                 "1"},
+        dir_ + "/" + log);
+  }
+  std::unique_ptr<t::ChildProcess> StartActor(int id, const std::string& log) {
+    return std::make_unique<t::ChildProcess>(
+        std::vector<std::string>{Bin("gw-actor"), "--config", dir_ + "/actor.pbtxt", "--domain",
+                                 std::to_string(t::TestDomain()), "--actor-id",
+                                 std::to_string(id)},
+        dir_ + "/" + log);
+  }
+  void Poll() {
+    while (auto s = stats_reader_->TakeNext()) stats_ = *s;
+    while (auto s = status_reader_->TakeNext()) status_[s->actor_id()] = *s;
+  }
+
+  std::string dir_, run_;
+  std::unique_ptr<gw::dds::Participant> participant_;
+  std::optional<gw::dds::Reader<wire::TrainingStats>> stats_reader_;
+  std::optional<gw::dds::Reader<wire::ActorStatus>> status_reader_;
+  wire::TrainingStats stats_;
+  std::map<uint32_t, wire::ActorStatus> status_;
+};
+
+TEST_F(DistributedTraining, FlowFaultsAndResume) {
+  // Actors first: they wait for a learner, keeping a few episodes.
+  std::vector<std::unique_ptr<t::ChildProcess>> actors;
+  for (int i = 0; i < kActors; ++i) actors.push_back(StartActor(i, "actor" + std::to_string(i) + ".log"));
+  auto learner = StartLearner(false, "learner.log");
+
+  // 1. Flow.
+  ASSERT_TRUE(Eventually(90s, [&] {
+    Poll();
+    return stats_.eval_round() >= 2 && stats_.policy_version() >= 5 && stats_.live_actors() == 3;
+  })) << "stats: episodes " << stats_.episodes() << ", version " << stats_.policy_version()
+      << ", rounds " << stats_.eval_round() << "\n" << learner->Output();
+  const uint64_t version = stats_.policy_version();
+  ASSERT_TRUE(Eventually(20s, [&] {
+    Poll();
+    int reached = 0;
+    for (const auto& [id, s] : status_) reached += s.policy_version() >= version;
+    return reached == kActors;
+  })) << "not every actor received policy version " << version;
+  EXPECT_GT(stats_.replay_transitions(), 0u);
+  EXPECT_NE(learner->Output().find("evaluation round 2: success"), std::string::npos);
+
+  // 2. An actor killed without warning.
+  actors[1]->Signal(SIGKILL);
+  ASSERT_TRUE(actors[1]->WaitExit(5s).has_value());
+  EXPECT_TRUE(learner->WaitForOutput("actor 1 lost", 10s)) << learner->Output();
+  Poll();
+  const uint64_t version_at_restart = stats_.policy_version();
+  actors[1] = StartActor(1, "actor1-restarted.log");
+  EXPECT_TRUE(Eventually(30s, [&] {
+    Poll();
+    return status_.count(1) && status_[1].uptime_s() < 30 &&
+           status_[1].policy_version() >= version_at_restart &&
+           status_[1].state() == wire::ACTOR_TRAINING;
+  })) << "the restarted actor did not get the newest weights";
+
+  // 3. Malformed chunks.
+  Poll();
+  const uint64_t rejected_before = stats_.chunks_rejected();
+  {
+    auto writer = participant_->MakeWriter<wire::EpisodeChunk>();
+    ASSERT_TRUE(writer.WaitForMatchedReaders(1, 10s));
+    wire::EpisodeChunk bad;
+    bad.actor_id(77);
+    bad.is_last(true);
+    bad.outcome(wire::OUTCOME_SUCCESS);
+    bad.observation_dim(3);  // the task has 37
+    bad.goal_dim(5);
+    bad.action_dim(2);
+    bad.num_steps(1);
+    bad.desired_goal(std::vector<float>(5, 0.0f));
+    bad.observation(std::vector<float>(3, 0.0f));
+    bad.achieved_goal(std::vector<float>(5, 0.0f));
+    bad.action(std::vector<float>(2, 0.0f));
+    bad.final_observation(std::vector<float>(3, 0.0f));
+    bad.final_achieved_goal(std::vector<float>(5, 0.0f));
+    ASSERT_TRUE(writer.Write(bad));
+    bad.actor_id(78);
+    bad.observation_dim(37);
+    bad.observation(std::vector<float>(37, 0.0f));
+    bad.final_observation(std::vector<float>(37, 0.0f));
+    bad.observation()[3] = std::nanf("");
+    ASSERT_TRUE(writer.Write(bad));
+    writer.WaitForAcknowledgments(5s);
+  }
+  EXPECT_TRUE(Eventually(10s, [&] {
+    Poll();
+    return stats_.chunks_rejected() >= rejected_before + 2;
+  })) << "rejected " << stats_.chunks_rejected() << ", before " << rejected_before;
+  EXPECT_NE(learner->Output().find("differ from the task's"), std::string::npos);
+  EXPECT_NE(learner->Output().find("non-finite values"), std::string::npos);
+  const uint64_t updates = stats_.updates();
+  EXPECT_TRUE(Eventually(10s, [&] {
+    Poll();
+    return stats_.updates() > updates;
+  })) << "the learner stopped updating";
+
+  // 4. The learner killed without warning, then resumed.
+  ASSERT_TRUE(learner->WaitForOutput("checkpoint holds replay", 20s));
+  learner->Signal(SIGKILL);
+  ASSERT_TRUE(learner->WaitExit(5s).has_value());
+  const int64_t replay_at_checkpoint =
+      LastMatch(learner->Output(), "checkpoint holds replay ([0-9]+) transitions");
+  const int64_t episodes_before = LastMatch(learner->Output(), "env steps ([0-9]+) ");
+  ASSERT_GT(replay_at_checkpoint, 0);
+  learner = StartLearner(true, "learner-resumed.log");
+  ASSERT_TRUE(learner->WaitForOutput("resumed at", 30s)) << learner->Output();
+  EXPECT_EQ(LastMatch(learner->Output(), "replay ([0-9]+) transitions"), replay_at_checkpoint)
+      << learner->Output();
+  Poll();
+  EXPECT_TRUE(Eventually(60s, [&] {
+    Poll();
+    return stats_.live_actors() == 3 && static_cast<int64_t>(stats_.env_steps()) > episodes_before &&
+           stats_.replay_transitions() > static_cast<uint64_t>(replay_at_checkpoint);
+  })) << "the actors did not reconnect\n" << learner->Output();
+  EXPECT_TRUE(Eventually(60s, [&] {
+    return LastMatch(learner->Output(), "evaluation round ([0-9]+): success") > 0;
+  })) << "the success curve did not continue";
+
+  // A clean stop: SIGTERM gives a final checkpoint and exit 0, for actors and learner alike.
+  for (auto& a : actors) a->Signal(SIGTERM);
+  for (auto& a : actors) EXPECT_EQ(a->WaitExit(30s), 0) << a->Output();
+  learner->Signal(SIGTERM);
+  EXPECT_EQ(learner->WaitExit(60s), 0) << learner->Output();
+  EXPECT_TRUE(std::filesystem::exists(run_ + "/policy.onnx"));
+  EXPECT_TRUE(std::filesystem::exists(run_ + "/learning_curve.png"));
+}
+
+}  // namespace
