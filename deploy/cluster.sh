@@ -165,8 +165,10 @@ start_learner() {
   log "learner started (pid ${pid[learner]}, ${mode[0]} $run_dir)"
 }
 start_actor() {
+  # Actors run at nice 10: the learner is the one process every actor waits for (its rate
+  # limiter paces them), so it must not get only 1/(N+1) of the CPU behind its own actors.
   local i=$1
-  "$bin_dir/gw-actor" --config "$actor_config" --domain "$domain" --actor-id "$i" \
+  nice -n 10 "$bin_dir/gw-actor" --config "$actor_config" --domain "$domain" --actor-id "$i" \
     >>"$run_dir/logs/actor-$i.log" 2>&1 &
   pid[actor-$i]=$!
   echo "${pid[actor-$i]}" > "$run_dir/cluster/actor-$i.pid"

@@ -46,3 +46,7 @@ set_source_files_properties(${learner_sources} PROPERTIES COMPILE_OPTIONS "${GWN
 add_executable(gw-learner tools/gw_learner_main.cc)
 target_link_libraries(gw-learner PRIVATE learner)
 target_compile_options(gw-learner PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(gw-compare-runs tools/gw_compare_runs_main.cc)
+target_link_libraries(gw-compare-runs PRIVATE learner)
+target_compile_options(gw-compare-runs PRIVATE ${GWNAV_WARNINGS})

@@ -112,12 +112,17 @@
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
+    <!-- The reader holds at most 64 chunks the learner has not taken (about four liver episodes
+         per actor of a 15-actor cluster): when the learner's rate limiter makes it stop taking,
+         the writers block within seconds. With 4096 here a 15-actor cluster on 2 cores queued
+         thousands of episodes (minutes of stale data) before any actor felt the limit, and the
+         learner got 1/16 of the CPU (measured: 14 updates/s, 470 env steps/s). -->
     <data_reader profile_name="episode_chunk_reader">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>4096</max_samples>
-          <allocated_samples>256</allocated_samples>
+          <max_samples>64</max_samples>
+          <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>

@@ -5,7 +5,7 @@
 //   2. an actor killed with SIGKILL is noticed as lost; restarted, it rejoins with the newest
 //      weights;
 //   3. malformed chunks (wrong dimensions, NaN) written by this test are refused and counted,
-//      and the learner goes on;
+//      and the learner goes on; ActorControl pauses and resumes an actor and sets its noise;
 //   4. the learner killed with SIGKILL and started with --resume continues from its last
 //      checkpoint with the replay it held then, and the running actors reconnect by themselves.
 #include <gtest/gtest.h>
@@ -203,6 +203,32 @@ TEST_F(DistributedTraining, FlowFaultsAndResume) {
     return stats_.updates() > updates;
   })) << "the learner stopped updating";
 
+  // ActorControl: pause, noise scale, resume, each seen in the actor's heartbeat.
+  {
+    auto control = participant_->MakeWriter<wire::ActorControl>();
+    ASSERT_TRUE(control.WaitForMatchedReaders(kActors, 10s));
+    uint64_t seq = 1;
+    auto command = [&](wire::ControlCommand what, float noise) {
+      wire::ActorControl c;
+      c.actor_id(2);
+      c.command_seq(seq++);
+      c.command(what);
+      c.noise_scale(noise);
+      ASSERT_TRUE(control.Write(c));
+    };
+    command(wire::CONTROL_PAUSE, 0);
+    EXPECT_TRUE(Eventually(20s, [&] {
+      Poll();
+      return status_[2].state() == wire::ACTOR_PAUSED;
+    })) << "actor 2 did not pause";
+    command(wire::CONTROL_SET_NOISE, 0.5f);
+    command(wire::CONTROL_RESUME, 0);
+    EXPECT_TRUE(Eventually(20s, [&] {
+      Poll();
+      return status_[2].state() != wire::ACTOR_PAUSED && status_[2].noise_scale() == 0.5f;
+    })) << "actor 2 did not resume with noise scale 0.5";
+  }
+
   // 4. The learner killed without warning, then resumed.
   ASSERT_TRUE(learner->WaitForOutput("checkpoint holds replay", 20s));
   learner->Signal(SIGKILL);
@@ -225,7 +251,19 @@ TEST_F(DistributedTraining, FlowFaultsAndResume) {
     return LastMatch(learner->Output(), "evaluation round ([0-9]+): success") > 0;
   })) << "the success curve did not continue";
 
-  // A clean stop: SIGTERM gives a final checkpoint and exit 0, for actors and learner alike.
+  // A clean stop: ActorControl STOP for one actor, SIGTERM for the others and the learner
+  // (its final checkpoint); each exits 0.
+  {
+    auto control = participant_->MakeWriter<wire::ActorControl>();
+    ASSERT_TRUE(control.WaitForMatchedReaders(kActors, 10s));
+    wire::ActorControl stop;
+    stop.actor_id(2);
+    stop.command_seq(100);
+    stop.command(wire::CONTROL_STOP);
+    ASSERT_TRUE(control.Write(stop));
+    EXPECT_EQ(actors[2]->WaitExit(30s), 0) << actors[2]->Output();
+    EXPECT_NE(actors[2]->Output().find("stop commanded"), std::string::npos);
+  }
   for (auto& a : actors) a->Signal(SIGTERM);
   for (auto& a : actors) EXPECT_EQ(a->WaitExit(30s), 0) << a->Output();
   learner->Signal(SIGTERM);
