@@ -1,6 +1,7 @@
 #include "actor_worker/actor_node.h"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -354,6 +355,10 @@ ActorNodeResult ActorNode::Run() {
                participant_.domain_id(), participant_.profile(), dims_.observation,
                dims_.goal_input, dims_.action);
   std::thread control([this] { ControlLoop(); });
+  // After the control thread and Fast DDS's threads exist, which keep their own priority.
+  if (o_.simulation_nice != 0 && setpriority(PRIO_PROCESS, 0, o_.simulation_nice) != 0) {
+    spdlog::warn("cannot set the simulation thread's nice value to {}", o_.simulation_nice);
+  }
   while (!stop_ && !(o_.stop_requested && o_.stop_requested())) {
     if (o_.max_training_episodes >= 0 && result_.training_episodes >= o_.max_training_episodes) break;
     if (paused_) {

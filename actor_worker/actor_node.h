@@ -30,6 +30,10 @@ struct ActorNodeOptions {
   std::function<bool()> stop_requested;
   // Stops after this many training episodes were handed to DDS (tests, benchmarks); < 0: never.
   int64_t max_training_episodes = -1;
+  // Nice value of the simulation thread only (Linux nice is per thread): a cluster of more
+  // simulators than cores lowers them so the learner, and this process's own DDS and heartbeat
+  // threads, are scheduled first.
+  int simulation_nice = 0;
 };
 
 struct ActorNodeResult {

@@ -165,10 +165,11 @@ start_learner() {
   log "learner started (pid ${pid[learner]}, ${mode[0]} $run_dir)"
 }
 start_actor() {
-  # Actors run at nice 10: the learner is the one process every actor waits for (its rate
-  # limiter paces them), so it must not get only 1/(N+1) of the CPU behind its own actors.
+  # Simulation threads run at nice 10: the learner is the one process every actor waits for
+  # (its rate limiter paces them), so it must not get only 1/(N+1) of the CPU behind its own
+  # actors; the actors' DDS and heartbeat threads stay at 0 (weights arrive promptly).
   local i=$1
-  nice -n 10 "$bin_dir/gw-actor" --config "$actor_config" --domain "$domain" --actor-id "$i" \
+  "$bin_dir/gw-actor" --config "$actor_config" --domain "$domain" --actor-id "$i" --sim-nice 10 \
     >>"$run_dir/logs/actor-$i.log" 2>&1 &
   pid[actor-$i]=$!
   echo "${pid[actor-$i]}" > "$run_dir/cluster/actor-$i.pid"

@@ -31,6 +31,7 @@ int Run(const gw::deploy::CommandLine& cli) {
   if (!cli.IsSet("actor-id")) throw UsageError("--actor-id is required");
   o.actor_id = static_cast<uint32_t>(cli.GetInt("actor-id", 0, 1 << 20));
   if (cli.IsSet("max-episodes")) o.max_training_episodes = cli.GetInt("max-episodes", 0, INT64_MAX);
+  o.simulation_nice = static_cast<int>(cli.GetInt("sim-nice", 0, 19));
   o.stop_requested = [] { return gw::deploy::ShutdownSignal::Requested(); };
   const gw::sim::VesselTree vessel = gw::sim::LoadVessel(o.config.task().vessel());
   const uint64_t seed = (o.config.seed() != 0 ? o.config.seed() : 7777) * 1000003ull + o.actor_id;
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   gw::deploy::AddProcessFlags(cli, "actor_worker");
   cli.AddFlag("actor-id", "N", "this actor's id, unique in the cluster", "");
   cli.AddFlag("max-episodes", "N", "stop after N training episodes were sent", "");
+  cli.AddFlag("sim-nice", "N", "nice value of the simulation thread only (0-19)", "0");
   try {
     if (!cli.Parse(argc, argv)) {
       std::cout << cli.Usage();
