@@ -4,9 +4,9 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <algorithm>
 #include <deque>
 #include <mutex>
 #include <thread>
@@ -124,7 +124,8 @@ void ActorNode::WriteStatus(wire::ActorState state) {
     if (newest_) version = static_cast<uint64_t>(newest_->version);
   }
   s.policy_version(version);
-  s.versions_behind(static_cast<uint64_t>(std::max<int64_t>(0, learner_version_ - static_cast<int64_t>(version))));
+  s.versions_behind(static_cast<uint64_t>(
+      std::max<int64_t>(0, learner_version_ - static_cast<int64_t>(version))));
   s.env_steps(static_cast<uint64_t>(env_steps_.load()));
   s.episodes(static_cast<uint64_t>(episodes_.load()));
   s.last_chunk_seq(last_chunk_seq_.load());
@@ -149,7 +150,8 @@ void ActorNode::TakeWeights() {
       spdlog::warn("policy weights version {} refused: {}", w->version(), error);
       continue;
     }
-    if (snapshot.observation_dim() != dims_.observation || snapshot.goal_dim() != dims_.goal_input ||
+    if (snapshot.observation_dim() != dims_.observation ||
+        snapshot.goal_dim() != dims_.goal_input ||
         snapshot.actor_shape.output_dim != dims_.action) {
       ++weights_refused_;
       spdlog::warn("policy weights version {} refused: trained for another task's dimensions",
@@ -160,7 +162,8 @@ void ActorNode::TakeWeights() {
     if (!newest_) spdlog::info("first policy weights: version {}", snapshot.version);
     newest_ = std::make_shared<const gw::learner::PolicySnapshot>(std::move(snapshot));
   }
-  while (auto s = stats_reader_.TakeNext()) learner_version_ = static_cast<int64_t>(s->policy_version());
+  while (auto s = stats_reader_.TakeNext())
+    learner_version_ = static_cast<int64_t>(s->policy_version());
   if (delivery_ms_.size() >= 50) LogDelivery();
 }
 
@@ -168,11 +171,13 @@ void ActorNode::LogDelivery() {
   if (delivery_ms_.empty()) return;
   std::sort(delivery_ms_.begin(), delivery_ms_.end());
   const auto at = [&](double q) {
-    return delivery_ms_[std::min(delivery_ms_.size() - 1,
-                                 static_cast<size_t>(q * static_cast<double>(delivery_ms_.size())))];
+    return delivery_ms_[std::min(
+        delivery_ms_.size() - 1,
+        static_cast<size_t>(q * static_cast<double>(delivery_ms_.size())))];
   };
-  spdlog::info("policy weights delivery over {} versions: p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms",
-               delivery_ms_.size(), at(0.5), at(0.99), delivery_ms_.back());
+  spdlog::info(
+      "policy weights delivery over {} versions: p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms",
+      delivery_ms_.size(), at(0.5), at(0.99), delivery_ms_.back());
   delivery_ms_.clear();
 }
 
@@ -201,7 +206,8 @@ void ActorNode::Execute(const wire::ActorControl& c) {
     case wire::CONTROL_EVALUATE: {
       std::lock_guard<std::mutex> lock(mutex_);
       // A repeated request for the same round replaces what was still due of it.
-      std::erase_if(evaluations_, [&](const EvaluationRequest& r) { return r.round == c.eval_round(); });
+      std::erase_if(evaluations_,
+                    [&](const EvaluationRequest& r) { return r.round == c.eval_round(); });
       evaluations_.push_back({c.eval_round(), c.eval_episodes()});
       break;
     }
@@ -293,7 +299,8 @@ void ActorNode::TrainingEpisode() {
   result_.env_steps += summary.steps;
   ++episodes_;
   const double dt = std::max(1e-6, Seconds(Clock::now() - t0));
-  steps_per_s_ = steps_per_s_ == 0 ? summary.steps / dt : 0.8 * steps_per_s_ + 0.2 * summary.steps / dt;
+  steps_per_s_ =
+      steps_per_s_ == 0 ? summary.steps / dt : 0.8 * steps_per_s_ + 0.2 * summary.steps / dt;
   published_steps_per_s_ = static_cast<float>(steps_per_s_);
   buffered_.push_back(std::move(e));
   while (static_cast<int>(buffered_.size()) > o_.config.max_buffered_episodes()) {
@@ -360,7 +367,8 @@ ActorNodeResult ActorNode::Run() {
     spdlog::warn("cannot set the simulation thread's nice value to {}", o_.simulation_nice);
   }
   while (!stop_ && !(o_.stop_requested && o_.stop_requested())) {
-    if (o_.max_training_episodes >= 0 && result_.training_episodes >= o_.max_training_episodes) break;
+    if (o_.max_training_episodes >= 0 && result_.training_episodes >= o_.max_training_episodes)
+      break;
     if (paused_) {
       state_ = wire::ACTOR_PAUSED;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -401,16 +409,18 @@ ActorNodeResult ActorNode::Run() {
   WriteStatus(wire::ACTOR_STOPPING);  // the learner forgets this actor now, not after the lease
   status_writer_.WaitForAcknowledgments(std::chrono::milliseconds(500));
   chunk_writer_.WaitForAcknowledgments(std::chrono::milliseconds(500));
-  spdlog::info("actor {} stops: {} training and {} evaluation episodes sent, {} env steps, {} "
-               "dropped unsent, {} failed",
-               o_.actor_id, result_.training_episodes, result_.evaluation_episodes,
-               result_.env_steps, result_.episodes_dropped_unsent, result_.failed_episodes);
+  spdlog::info(
+      "actor {} stops: {} training and {} evaluation episodes sent, {} env steps, {} "
+      "dropped unsent, {} failed",
+      o_.actor_id, result_.training_episodes, result_.evaluation_episodes, result_.env_steps,
+      result_.episodes_dropped_unsent, result_.failed_episodes);
   return result_;
 }
 
 }  // namespace
 
-ActorNodeResult RunActorNode(const ActorNodeOptions& options, std::unique_ptr<NavigationTask> task) {
+ActorNodeResult RunActorNode(const ActorNodeOptions& options,
+                             std::unique_ptr<NavigationTask> task) {
   ActorNode node(options, std::move(task));
   return node.Run();
 }

@@ -18,8 +18,8 @@ gw::learner::Episode RunEpisode(GoalEnvironment* env, gw::learner::Policy* polic
 
 gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep step,
                                      gw::learner::Policy* policy, const Exploration& exploration,
-                                     bool evaluation, std::mt19937_64* rng,
-                                     EpisodeSummary* summary, const std::atomic<bool>* abort) {
+                                     bool evaluation, std::mt19937_64* rng, EpisodeSummary* summary,
+                                     const std::atomic<bool>* abort) {
   const gw::learner::EpisodeDims d = env->dims();
   const int max_steps = env->max_episode_steps();
   gw::learner::Episode e;

@@ -42,8 +42,7 @@ gw::learner::Episode RunEpisode(GoalEnvironment* env, gw::learner::Policy* polic
 // The same from a prepared first step (after a Reset the caller made, e.g. with a chosen goal).
 gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep first,
                                      gw::learner::Policy* policy, const Exploration& exploration,
-                                     bool evaluation, std::mt19937_64* rng,
-                                     EpisodeSummary* summary,
+                                     bool evaluation, std::mt19937_64* rng, EpisodeSummary* summary,
                                      const std::atomic<bool>* abort = nullptr);
 
 }  // namespace gw::actor

@@ -75,8 +75,8 @@ class Trainer {
 };
 
 void Trainer::Prepare() {
-  run_ = std::make_unique<gw::learner::RunDirectory>(o_.run_dir, o_.resume,
-                                                     o_.effective_config_text);
+  run_ =
+      std::make_unique<gw::learner::RunDirectory>(o_.run_dir, o_.resume, o_.effective_config_text);
   next_evaluation_at_ = o_.learner.evaluation().every_training_episodes();
   if (const auto c = run_->ReadNewestCheckpoint()) {
     gw::learner::RestoreCheckpoint(*c, &learner_);
@@ -214,10 +214,9 @@ gw::learner::checkpoint::Progress Trainer::ProgressState(double wall_s) {
 }
 
 void Trainer::Checkpoint() {
-  result_.last_checkpoint =
-      run_->WriteCheckpoint(learner_, ProgressState(WallS()),
-                            o_.learner.checkpoint().include_replay(),
-                            o_.learner.checkpoint().keep_last());
+  result_.last_checkpoint = run_->WriteCheckpoint(learner_, ProgressState(WallS()),
+                                                  o_.learner.checkpoint().include_replay(),
+                                                  o_.learner.checkpoint().keep_last());
 }
 
 void Trainer::Progress(double wall_s, double period_s) {

@@ -17,7 +17,8 @@ int GoalRowWidth(const EpisodeDims& d) { return d.goal_input + d.goal; }
 
 // Column t of the episode's goal matrices as one wire row [goal_input | goal].
 void AppendGoalRow(const Episode& e, int t, std::vector<float>* out) {
-  for (int i = 0; i < e.achieved_goal_inputs.rows(); ++i) out->push_back(e.achieved_goal_inputs(i, t));
+  for (int i = 0; i < e.achieved_goal_inputs.rows(); ++i)
+    out->push_back(e.achieved_goal_inputs(i, t));
   for (int i = 0; i < e.achieved_goals.rows(); ++i) out->push_back(e.achieved_goals(i, t));
 }
 
@@ -41,16 +42,17 @@ gw::rl::v1::EpisodeOutcome ToWireOutcome(EpisodeOutcome outcome) {
   return static_cast<gw::rl::v1::EpisodeOutcome>(static_cast<int>(outcome) + 1);
 }
 
-std::vector<EpisodeChunk> SplitEpisode(const Episode& e, const EpisodeDims& dims,
-                                       uint32_t actor_id, uint64_t episode_id,
-                                       uint64_t* next_chunk_seq, int max_chunk_bytes) {
+std::vector<EpisodeChunk> SplitEpisode(const Episode& e, const EpisodeDims& dims, uint32_t actor_id,
+                                       uint64_t episode_id, uint64_t* next_chunk_seq,
+                                       int max_chunk_bytes) {
   if (const std::string error = CheckEpisode(e, dims); !error.empty()) {
     throw std::invalid_argument("SplitEpisode: " + error);
   }
   const int goal_width = GoalRowWidth(dims);
   const int row_bytes = 4 * (dims.observation + goal_width + dims.action);
   // The last chunk also carries the final observation and goal, every chunk the target.
-  const int budget = max_chunk_bytes - kChunkOverheadBytes - 4 * (dims.observation + 2 * goal_width);
+  const int budget =
+      max_chunk_bytes - kChunkOverheadBytes - 4 * (dims.observation + 2 * goal_width);
   const int rows_per_chunk = budget / row_bytes;
   if (rows_per_chunk < 1) {
     throw std::invalid_argument("SplitEpisode: max_chunk_bytes " + std::to_string(max_chunk_bytes) +
@@ -168,11 +170,10 @@ EpisodeAssembler::Result EpisodeAssembler::Add(const EpisodeChunk& c,
   }
   std::string dropped;
   if (!first_contact && c.chunk_seq() != expected_seq) {
-    dropped = c.chunk_seq() == 0
-                  ? "actor " + std::to_string(c.actor_id()) + " restarted"
-                  : "actor " + std::to_string(c.actor_id()) + ": chunk " +
-                        std::to_string(c.chunk_seq()) + " where " + std::to_string(expected_seq) +
-                        " was due (chunks lost)";
+    dropped = c.chunk_seq() == 0 ? "actor " + std::to_string(c.actor_id()) + " restarted"
+                                 : "actor " + std::to_string(c.actor_id()) + ": chunk " +
+                                       std::to_string(c.chunk_seq()) + " where " +
+                                       std::to_string(expected_seq) + " was due (chunks lost)";
     if (s.partial) {
       ++counters_.episodes_dropped;
       s.partial.reset();
@@ -202,8 +203,7 @@ EpisodeAssembler::Result EpisodeAssembler::Add(const EpisodeChunk& c,
   }
   Partial& p = *s.partial;
   p.observation.insert(p.observation.end(), c.observation().begin(), c.observation().end());
-  p.achieved_goal.insert(p.achieved_goal.end(), c.achieved_goal().begin(),
-                         c.achieved_goal().end());
+  p.achieved_goal.insert(p.achieved_goal.end(), c.achieved_goal().begin(), c.achieved_goal().end());
   p.action.insert(p.action.end(), c.action().begin(), c.action().end());
   p.steps += c.num_steps();
   p.policy_version = std::max(p.policy_version, c.policy_version());
@@ -230,8 +230,8 @@ Episode EpisodeAssembler::Finish(const Partial& p, const EpisodeChunk& last) con
   for (int t = 0; t <= T; ++t) {
     const float* obs = t < T ? &p.observation[static_cast<size_t>(t) * dims_.observation]
                              : last.final_observation().data();
-    const float* goal = t < T ? &p.achieved_goal[static_cast<size_t>(t) * w]
-                              : last.final_achieved_goal().data();
+    const float* goal =
+        t < T ? &p.achieved_goal[static_cast<size_t>(t) * w] : last.final_achieved_goal().data();
     for (int i = 0; i < dims_.observation; ++i) e.observations(i, t) = obs[i];
     for (int i = 0; i < gi; ++i) e.achieved_goal_inputs(i, t) = goal[i];
     for (int i = 0; i < g; ++i) e.achieved_goals(i, t) = goal[gi + i];

@@ -36,17 +36,16 @@ namespace gw::learner {
 // std::invalid_argument if the episode does not fit `dims` or a single row exceeds the budget.
 std::vector<gw::rl::v1::EpisodeChunk> SplitEpisode(const Episode& episode, const EpisodeDims& dims,
                                                    uint32_t actor_id, uint64_t episode_id,
-                                                   uint64_t* next_chunk_seq,
-                                                   int max_chunk_bytes);
+                                                   uint64_t* next_chunk_seq, int max_chunk_bytes);
 
 gw::rl::v1::EpisodeOutcome ToWireOutcome(EpisodeOutcome outcome);
 
 struct AssemblerCounters {
   int64_t chunks_accepted = 0;
-  int64_t chunks_rejected = 0;    // malformed or out of sequence
-  int64_t chunks_skipped = 0;     // the rest of an episode begun before the learner listened
+  int64_t chunks_rejected = 0;  // malformed or out of sequence
+  int64_t chunks_skipped = 0;   // the rest of an episode begun before the learner listened
   int64_t episodes_completed = 0;
-  int64_t episodes_dropped = 0;   // unfinished episodes discarded (gap, restart, lost actor)
+  int64_t episodes_dropped = 0;  // unfinished episodes discarded (gap, restart, lost actor)
 };
 
 class EpisodeAssembler {

@@ -76,7 +76,9 @@ class LearnerNode {
   checkpoint::Progress ProgressState() const;
   void LogRefusal(const std::string& what);
   double WallS() const { return wall_offset_s_ + Seconds(Clock::now() - start_); }
-  uint64_t NewestVersion() const { return static_cast<uint64_t>(learner_.counters().policy_version); }
+  uint64_t NewestVersion() const {
+    return static_cast<uint64_t>(learner_.counters().policy_version);
+  }
 
   LearnerNodeOptions o_;
   EpisodeDims dims_;
@@ -125,12 +127,13 @@ gw::dds::ParticipantOptions ParticipantFor(const gw::config::LearnerConfig& c) {
 LearnerNode::LearnerNode(const LearnerNodeOptions& o)
     : o_(o),
       dims_(TaskEpisodeDims(o.config.task())),
-      learner_(o.config, dims_,
-               [&] {
-                 TaskActionLimits(o.config.task(), &action_low_, &action_high_);
-                 return action_low_;
-               }(),
-               action_high_),
+      learner_(
+          o.config, dims_,
+          [&] {
+            TaskActionLimits(o.config.task(), &action_low_, &action_high_);
+            return action_low_;
+          }(),
+          action_high_),
       run_(o.run_dir, o.resume, o.effective_config_text),
       assembler_(dims_, o.config.task().max_episode_steps()),
       participant_(ParticipantFor(o.config)),
@@ -261,7 +264,8 @@ void LearnerNode::IngestWaiting() {
     const bool success = e.outcome == EpisodeOutcome::kSuccess;
     recent_training_success_.push_back(success);
     if (recent_training_success_.size() > 100) recent_training_success_.pop_front();
-    staleness_.push_back(std::max<int64_t>(0, learner_.counters().policy_version - e.policy_version));
+    staleness_.push_back(
+        std::max<int64_t>(0, learner_.counters().policy_version - e.policy_version));
     run_.RecordEpisode(WallS(), false, training_episodes_, e.outcome, e.transitions(), "",
                        e.policy_version, -1);
   }
@@ -434,8 +438,9 @@ void LearnerNode::Progress(double period_s) {
   std::string staleness = "-";
   if (!staleness_.empty()) {
     std::sort(staleness_.begin(), staleness_.end());
-    staleness = Format("p50 %lld max %lld", static_cast<long long>(staleness_[staleness_.size() / 2]),
-                       static_cast<long long>(staleness_.back()));
+    staleness =
+        Format("p50 %lld max %lld", static_cast<long long>(staleness_[staleness_.size() / 2]),
+               static_cast<long long>(staleness_.back()));
   }
   m.extra = Format("live actors %zu | staleness %s | refused %lld", actors_.size(),
                    staleness.c_str(), static_cast<long long>(refusals_));

@@ -33,11 +33,11 @@ struct LearnerNodeOptions {
   std::filesystem::path run_dir;
   bool resume = false;
   std::string effective_config_text;
-  double max_wall_s = 1e18;            // of this invocation
-  double stop_at_success_rate = 2.0;   // an evaluation round at or above it ends the run
+  double max_wall_s = 1e18;           // of this invocation
+  double stop_at_success_rate = 2.0;  // an evaluation round at or above it ends the run
   std::function<bool()> stop_requested;
   double progress_period_s = 10;
-  double actor_lost_after_s = 3;       // the ActorStatus liveliness lease
+  double actor_lost_after_s = 3;  // the ActorStatus liveliness lease
 };
 
 struct LearnerNodeResult {

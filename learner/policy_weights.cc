@@ -59,7 +59,9 @@ bool SameTensor(const gw::rl::v1::TensorLayout& a, const gw::rl::v1::TensorLayou
   return a.name() == b.name() && a.shape() == b.shape() && a.offset() == b.offset();
 }
 
-std::vector<float> ToVector(const VectorF& v) { return std::vector<float>(v.data(), v.data() + v.size()); }
+std::vector<float> ToVector(const VectorF& v) {
+  return std::vector<float>(v.data(), v.data() + v.size());
+}
 
 VectorF FromVector(const std::vector<float>& v) {
   return Eigen::Map<const VectorF>(v.data(), static_cast<Eigen::Index>(v.size()));

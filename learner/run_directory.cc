@@ -113,11 +113,11 @@ void RunDirectory::RecordEpisode(double wall_s, bool evaluation, int64_t index,
 
 void RunDirectory::RecordRound(const EvaluationRound& r) {
   std::lock_guard<std::mutex> lock(mutex_);
-  evaluations_csv_->Row(Format(
-      "%lld,%lld,%lld,%lld,%.1f,%.4f,%d,%d,%d,%d", static_cast<long long>(r.round),
-      static_cast<long long>(r.training_env_steps), static_cast<long long>(r.training_episodes),
-      static_cast<long long>(r.updates), r.wall_s, r.success_rate, r.outcomes[0], r.outcomes[1],
-      r.outcomes[2], r.outcomes[3]));
+  evaluations_csv_->Row(
+      Format("%lld,%lld,%lld,%lld,%.1f,%.4f,%d,%d,%d,%d", static_cast<long long>(r.round),
+             static_cast<long long>(r.training_env_steps),
+             static_cast<long long>(r.training_episodes), static_cast<long long>(r.updates),
+             r.wall_s, r.success_rate, r.outcomes[0], r.outcomes[1], r.outcomes[2], r.outcomes[3]));
   spdlog::info(
       "evaluation round {}: success {:.1f} % ({} episodes; wrong branch {}, "
       "entanglement {}, timeout {}) at {} env steps, {:.0f} s",
@@ -128,15 +128,14 @@ void RunDirectory::RecordRound(const EvaluationRound& r) {
 
 void RunDirectory::RecordMetrics(const MetricsRow& m) {
   std::lock_guard<std::mutex> lock(mutex_);
-  metrics_csv_->Row(
-      Format("%.1f,%lld,%lld,%lld,%lld,%lld,%.1f,%.1f,%.5f,%.5f,%.4f,%.3f,%.4f,%lld,%lld,%lld",
-             m.wall_s, static_cast<long long>(m.training_env_steps),
-             static_cast<long long>(m.evaluation_env_steps),
-             static_cast<long long>(m.training_episodes), static_cast<long long>(m.updates),
-             static_cast<long long>(m.replay_transitions), m.env_steps_per_s, m.updates_per_s,
-             m.critic_loss, m.actor_loss, m.q_mean, m.train_success_rate_100, m.eval_success_rate,
-             static_cast<long long>(m.policy_version), static_cast<long long>(m.rejected_episodes),
-             static_cast<long long>(m.failed_episodes)));
+  metrics_csv_->Row(Format(
+      "%.1f,%lld,%lld,%lld,%lld,%lld,%.1f,%.1f,%.5f,%.5f,%.4f,%.3f,%.4f,%lld,%lld,%lld", m.wall_s,
+      static_cast<long long>(m.training_env_steps), static_cast<long long>(m.evaluation_env_steps),
+      static_cast<long long>(m.training_episodes), static_cast<long long>(m.updates),
+      static_cast<long long>(m.replay_transitions), m.env_steps_per_s, m.updates_per_s,
+      m.critic_loss, m.actor_loss, m.q_mean, m.train_success_rate_100, m.eval_success_rate,
+      static_cast<long long>(m.policy_version), static_cast<long long>(m.rejected_episodes),
+      static_cast<long long>(m.failed_episodes)));
   train_curve_.emplace_back(static_cast<double>(m.training_env_steps), m.train_success_rate_100);
   spdlog::info(
       "{:.0f} s | env steps {} ({:.0f}/s) | updates {} ({:.1f}/s) | replay {} | "

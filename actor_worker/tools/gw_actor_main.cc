@@ -35,8 +35,8 @@ int Run(const gw::deploy::CommandLine& cli) {
   o.stop_requested = [] { return gw::deploy::ShutdownSignal::Requested(); };
   const gw::sim::VesselTree vessel = gw::sim::LoadVessel(o.config.task().vessel());
   const uint64_t seed = (o.config.seed() != 0 ? o.config.seed() : 7777) * 1000003ull + o.actor_id;
-  gw::actor::RunActorNode(o, gw::actor::MakeSimNavigationTask(o.config.task(), o.config.sim(),
-                                                              vessel, seed));
+  gw::actor::RunActorNode(
+      o, gw::actor::MakeSimNavigationTask(o.config.task(), o.config.sim(), vessel, seed));
   return 0;
 }
 
@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
       std::cout << cli.Usage();
       return 0;
     }
-    const int id = cli.IsSet("actor-id") ? static_cast<int>(cli.GetInt("actor-id", 0, 1 << 20)) : -1;
+    const int id =
+        cli.IsSet("actor-id") ? static_cast<int>(cli.GetInt("actor-id", 0, 1 << 20)) : -1;
     gw::deploy::InitLogging("gw-actor", id, cli.Get("log-level"));
     gw::deploy::ShutdownSignal::Install();
     return Run(cli);

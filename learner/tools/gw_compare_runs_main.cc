@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
     if (!cli.IsSet("out")) throw gw::deploy::UsageError("--out is required");
     if (cli.positional().empty()) throw gw::deploy::UsageError("name at least one run dir");
     const std::string x = cli.Get("x");
-    if (x != "wall" && x != "steps") throw gw::deploy::UsageError("--x is wall or steps, got '" + x + "'");
+    if (x != "wall" && x != "steps")
+      throw gw::deploy::UsageError("--x is wall or steps, got '" + x + "'");
     std::vector<gw::learner::CurveSeries> series;
     for (const std::string& spec : cli.positional()) {
       series.push_back(Load(spec, x == "wall", kColours[series.size() % std::size(kColours)]));

@@ -37,7 +37,8 @@ int Run(const gw::deploy::CommandLine& cli) {
   }
   o.resume = cli.IsSet("resume");
   if (o.resume && cli.IsSet("run-dir")) throw UsageError("give --run-dir or --resume, not both");
-  o.run_dir = o.resume ? cli.Get("resume") : (cli.IsSet("run-dir") ? cli.Get("run-dir") : DefaultRunDir());
+  o.run_dir =
+      o.resume ? cli.Get("resume") : (cli.IsSet("run-dir") ? cli.Get("run-dir") : DefaultRunDir());
   o.effective_config_text = "# learner\n" + gw::config::ConfigToText(o.config);
   if (cli.IsSet("max-wall-s")) o.max_wall_s = cli.GetDouble("max-wall-s");
   if (cli.IsSet("stop-at-success")) o.stop_at_success_rate = cli.GetDouble("stop-at-success");

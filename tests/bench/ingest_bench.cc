@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
     std::vector<wire::EpisodeChunk> templates;
     for (int i = 0; i < 16; ++i) {
       uint64_t seq = 0;
-      templates.push_back(gw::learner::SplitEpisode(RandomEpisode(dims, 300), dims, 0, 0, &seq, 60000)[0]);
+      templates.push_back(
+          gw::learner::SplitEpisode(RandomEpisode(dims, 300), dims, 0, 0, &seq, 60000)[0]);
     }
     std::atomic<bool> stop{false};
     std::thread flood([&] {
@@ -112,7 +113,8 @@ int main(int argc, char** argv) {
     stop = true;
     flood.join();
     std::printf(
-        "{\"seconds\": %.1f, \"chunks_per_s\": %.1f, \"transitions_per_s\": %.0f, \"refused\": %lld, "
+        "{\"seconds\": %.1f, \"chunks_per_s\": %.1f, \"transitions_per_s\": %.0f, \"refused\": "
+        "%lld, "
         "\"chunk_steps\": 300}\n",
         elapsed, chunks / elapsed, transitions / elapsed, static_cast<long long>(refused));
     return 0;

@@ -100,17 +100,15 @@ class DistributedTraining : public ::testing::Test {
 
   std::unique_ptr<t::ChildProcess> StartLearner(bool resume, const std::string& log) {
     return std::make_unique<t::ChildProcess>(
-        std::vector<std::string>{Bin("gw-learner"), "--config", dir_ + "/learner.pbtxt",
-                                 "--domain", std::to_string(t::TestDomain()),
-                                 resume ? "--resume" : "--run-dir", run_, "--progress-period-s",
-                                 "1"},
+        std::vector<std::string>{Bin("gw-learner"), "--config", dir_ + "/learner.pbtxt", "--domain",
+                                 std::to_string(t::TestDomain()), resume ? "--resume" : "--run-dir",
+                                 run_, "--progress-period-s", "1"},
         dir_ + "/" + log);
   }
   std::unique_ptr<t::ChildProcess> StartActor(int id, const std::string& log) {
     return std::make_unique<t::ChildProcess>(
         std::vector<std::string>{Bin("gw-actor"), "--config", dir_ + "/actor.pbtxt", "--domain",
-                                 std::to_string(t::TestDomain()), "--actor-id",
-                                 std::to_string(id)},
+                                 std::to_string(t::TestDomain()), "--actor-id", std::to_string(id)},
         dir_ + "/" + log);
   }
   void Poll() {
@@ -129,22 +127,30 @@ class DistributedTraining : public ::testing::Test {
 TEST_F(DistributedTraining, FlowFaultsAndResume) {
   // Actors first: they wait for a learner, keeping a few episodes.
   std::vector<std::unique_ptr<t::ChildProcess>> actors;
-  for (int i = 0; i < kActors; ++i) actors.push_back(StartActor(i, "actor" + std::to_string(i) + ".log"));
+  for (int i = 0; i < kActors; ++i)
+    actors.push_back(StartActor(i, "actor" + std::to_string(i) + ".log"));
   auto learner = StartLearner(false, "learner.log");
 
   // 1. Flow.
-  ASSERT_TRUE(Eventually(90s, [&] {
-    Poll();
-    return stats_.eval_round() >= 2 && stats_.policy_version() >= 5 && stats_.live_actors() == 3;
-  })) << "stats: episodes " << stats_.episodes() << ", version " << stats_.policy_version()
-      << ", rounds " << stats_.eval_round() << "\n" << learner->Output();
+  ASSERT_TRUE(Eventually(90s,
+                         [&] {
+                           Poll();
+                           return stats_.eval_round() >= 2 && stats_.policy_version() >= 5 &&
+                                  stats_.live_actors() == 3;
+                         }))
+      << "stats: episodes " << stats_.episodes() << ", version " << stats_.policy_version()
+      << ", rounds " << stats_.eval_round() << "\n"
+      << learner->Output();
   const uint64_t version = stats_.policy_version();
-  ASSERT_TRUE(Eventually(20s, [&] {
-    Poll();
-    int reached = 0;
-    for (const auto& [id, s] : status_) reached += s.policy_version() >= version;
-    return reached == kActors;
-  })) << "not every actor received policy version " << version;
+  ASSERT_TRUE(Eventually(20s,
+                         [&] {
+                           Poll();
+                           int reached = 0;
+                           for (const auto& [id, s] : status_)
+                             reached += s.policy_version() >= version;
+                           return reached == kActors;
+                         }))
+      << "not every actor received policy version " << version;
   EXPECT_GT(stats_.replay_transitions(), 0u);
   EXPECT_NE(learner->Output().find("evaluation round 2: success"), std::string::npos);
 
@@ -191,10 +197,12 @@ TEST_F(DistributedTraining, FlowFaultsAndResume) {
     ASSERT_TRUE(writer.Write(bad));
     writer.WaitForAcknowledgments(5s);
   }
-  EXPECT_TRUE(Eventually(10s, [&] {
-    Poll();
-    return stats_.chunks_rejected() >= rejected_before + 2;
-  })) << "rejected " << stats_.chunks_rejected() << ", before " << rejected_before;
+  EXPECT_TRUE(Eventually(10s,
+                         [&] {
+                           Poll();
+                           return stats_.chunks_rejected() >= rejected_before + 2;
+                         }))
+      << "rejected " << stats_.chunks_rejected() << ", before " << rejected_before;
   EXPECT_NE(learner->Output().find("differ from the task's"), std::string::npos);
   EXPECT_NE(learner->Output().find("non-finite values"), std::string::npos);
   const uint64_t updates = stats_.updates();
@@ -242,11 +250,16 @@ TEST_F(DistributedTraining, FlowFaultsAndResume) {
   EXPECT_EQ(LastMatch(learner->Output(), "replay ([0-9]+) transitions"), replay_at_checkpoint)
       << learner->Output();
   Poll();
-  EXPECT_TRUE(Eventually(60s, [&] {
-    Poll();
-    return stats_.live_actors() == 3 && static_cast<int64_t>(stats_.env_steps()) > episodes_before &&
-           stats_.replay_transitions() > static_cast<uint64_t>(replay_at_checkpoint);
-  })) << "the actors did not reconnect\n" << learner->Output();
+  EXPECT_TRUE(Eventually(60s,
+                         [&] {
+                           Poll();
+                           return stats_.live_actors() == 3 &&
+                                  static_cast<int64_t>(stats_.env_steps()) > episodes_before &&
+                                  stats_.replay_transitions() >
+                                      static_cast<uint64_t>(replay_at_checkpoint);
+                         }))
+      << "the actors did not reconnect\n"
+      << learner->Output();
   EXPECT_TRUE(Eventually(60s, [&] {
     return LastMatch(learner->Output(), "evaluation round ([0-9]+): success") > 0;
   })) << "the success curve did not continue";

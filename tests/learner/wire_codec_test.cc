@@ -168,7 +168,8 @@ PolicySnapshot MakeSnapshot() {
   PolicySnapshot s;
   s.version = 12;
   s.learner_updates = 600;
-  s.actor_shape = {kDims.observation + kDims.goal_input, {16, 8}, kDims.action, OutputActivation::kTanh};
+  s.actor_shape = {
+      kDims.observation + kDims.goal_input, {16, 8}, kDims.action, OutputActivation::kTanh};
   std::mt19937_64 rng(9);
   Mlp actor(s.actor_shape, &rng);
   s.actor_parameters = actor.parameters();
