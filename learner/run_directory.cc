@@ -60,16 +60,11 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool resume,
     if (ListCheckpoints(dir_).empty()) {
       throw std::runtime_error("--resume: " + dir_.string() + " holds no checkpoint");
     }
-    // Rounds of earlier invocations, for the curve: columns 1 (env steps) and 5 (success).
-    std::ifstream in(dir_ / "evaluations.csv");
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      std::stringstream row(line);
-      std::string cell;
-      std::vector<std::string> cells;
-      while (std::getline(row, cell, ',')) cells.push_back(cell);
-      if (cells.size() >= 6) eval_curve_.emplace_back(std::stod(cells[1]), std::stod(cells[5]));
+    // Rounds of earlier invocations, for the curve.
+    if (std::filesystem::exists(dir_ / "evaluations.csv")) {
+      for (const EvaluationPoint& p : ReadEvaluations(dir_, true)) {
+        eval_curve_.emplace_back(p.training_env_steps, p.success_rate);
+      }
     }
   } else if (!ListCheckpoints(dir_).empty()) {
     throw std::runtime_error(dir_.string() +
@@ -90,6 +85,29 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool resume,
 }
 
 RunDirectory::~RunDirectory() = default;
+
+std::vector<EvaluationPoint> ReadEvaluations(const std::filesystem::path& run_dir,
+                                             bool skip_short_rows) {
+  // round,training_env_steps,training_episodes,updates,wall_s,success_rate,...
+  const auto path = run_dir / "evaluations.csv";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + " cannot be read");
+  std::vector<EvaluationPoint> points;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(row, cell, ',')) cells.push_back(cell);
+    if (cells.size() < 6) {
+      if (skip_short_rows) continue;
+      throw std::runtime_error(path.string() + ": a short row: " + line);
+    }
+    points.push_back({std::stod(cells[1]), std::stod(cells[4]), std::stod(cells[5])});
+  }
+  return points;
+}
 
 std::optional<checkpoint::Checkpoint> RunDirectory::ReadNewestCheckpoint() const {
   if (!resume_) return std::nullopt;

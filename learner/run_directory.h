@@ -89,6 +89,15 @@ class RunDirectory {
   bool resume_ = false;
 };
 
+// (training env steps, wall_s, success rate) of every round in a run dir's evaluations.csv.
+// Throws std::runtime_error if the file cannot be read, and on a short row unless
+// skip_short_rows (a resumed run tolerates the row a killed process left half written).
+struct EvaluationPoint {
+  double training_env_steps = 0, wall_s = 0, success_rate = 0;
+};
+std::vector<EvaluationPoint> ReadEvaluations(const std::filesystem::path& run_dir,
+                                             bool skip_short_rows);
+
 // printf into a std::string (CSV rows and log fields).
 std::string Format(const char* format, ...) __attribute__((format(printf, 1, 2)));
 

@@ -3,34 +3,23 @@
 //
 //   gw-compare-runs --out compare.png [--x wall|steps] RUN_DIR[=LABEL] ...
 // Exit codes: 0 written, 1 a run dir without evaluations.csv, 2 usage.
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "deploy/runtime/command_line.h"
 #include "learner/learning_curve.h"
+#include "learner/run_directory.h"
 
 namespace {
 
 constexpr int kColours[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0xff7f0e, 0x9467bd, 0x8c564b};
 
-// evaluations.csv: round,training_env_steps,training_episodes,updates,wall_s,success_rate,...
 gw::learner::CurveSeries Load(const std::string& spec, bool wall, int colour) {
   const size_t eq = spec.find('=');
   const std::string dir = spec.substr(0, eq);
   gw::learner::CurveSeries s{eq == std::string::npos ? dir : spec.substr(eq + 1), {}, {}, colour};
-  std::ifstream in(dir + "/evaluations.csv");
-  if (!in) throw std::runtime_error(dir + "/evaluations.csv cannot be read");
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(row, cell, ',')) cells.push_back(cell);
-    if (cells.size() < 6) throw std::runtime_error(dir + "/evaluations.csv: a short row: " + line);
-    s.x.push_back(wall ? std::stod(cells[4]) / 60.0 : std::stod(cells[1]));
-    s.y.push_back(std::stod(cells[5]));
+  for (const gw::learner::EvaluationPoint& p : gw::learner::ReadEvaluations(dir, false)) {
+    s.x.push_back(wall ? p.wall_s / 60.0 : p.training_env_steps);
+    s.y.push_back(p.success_rate);
   }
   return s;
 }
