@@ -77,7 +77,7 @@ UpdateStats Ddpg::Update(const TransitionBatch& batch) {
   const int b = batch.size();
   const int o = dims_.observation, g = dims_.goal_input, a = dims_.action;
   if (b < 1 || batch.observations.rows() != o || batch.goal_inputs.rows() != g ||
-      batch.actions.rows() != a) {
+      batch.actions.rows() != a || batch.discounts.cols() != b) {
     throw std::invalid_argument("Ddpg::Update: batch does not match the task dimensions");
   }
   if (actor_in_.cols() != b) Resize(b);
@@ -93,10 +93,10 @@ UpdateStats Ddpg::Update(const TransitionBatch& batch) {
   critic_in_next_.topRows(o + g) = actor_in_next_;
   critic_in_next_.bottomRows(a) = actor_target_.Forward(actor_in_next_);
   const MatrixF& next_q = critic_target_.Forward(critic_in_next_);
-  const float gamma = static_cast<float>(settings_.gamma);
+  // The sampler's discount is gamma^m of an m-step return, 0 where the goal was reached.
   const float low = static_cast<float>(return_low_), high = static_cast<float>(return_high_);
   for (int i = 0; i < b; ++i) {
-    const float y = batch.rewards(0, i) + gamma * (1.0f - batch.terminals(0, i)) * next_q(0, i);
+    const float y = batch.rewards(0, i) + batch.discounts(0, i) * next_q(0, i);
     target_q_(0, i) = std::clamp(y, low, high);
   }
   stats.target_mean = target_q_.mean();

@@ -1,5 +1,6 @@
 #include "learner/learner.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "learner/uniform01.h"
@@ -31,7 +32,8 @@ Learner::Learner(const gw::config::LearnerConfig& config, const EpisodeDims& dim
       action_high_(action_high),
       ddpg_(DdpgSettings::FromConfig(config), dims, config.seed()),
       replay_(dims, config.replay().capacity()),
-      sampler_(config.her().strategy(), config.her().replay_k(), GoalRewardFor(config.task())),
+      sampler_(config.her().strategy(), config.her().replay_k(), GoalRewardFor(config.task()),
+               std::max(1, config.ddpg().return_steps()), ddpg_.settings().gamma),
       rate_limiter_(config.rate_limiter().samples_per_insert(),
                     config.replay().min_size_to_sample(), config.rate_limiter().error_buffer()),
       rng_(config.seed() ^ 0x9E3779B97F4A7C15ull) {

@@ -1,6 +1,7 @@
 // HER relabelling against the task itself: for relabelled transitions sampled from a real
 // simulated episode, replaying the same actions with the relabelled goal as the task's target
-// gives, at step t + 1, exactly the reward and terminal flag the sampler computed.
+// gives, over steps t + 1 .. t + m of the sampler's n-step return, exactly the rewards (their
+// discounted sum), the terminal flag and the achieved goal the sampler computed.
 #include <gtest/gtest.h>
 
 #include "actor_worker/episode_runner.h"
@@ -28,7 +29,10 @@ TEST(HerRelabelling, RewardOfARelabelledGoalIsWhatTheTaskPays) {
 
   gw::learner::ReplayBuffer buffer(task->dims(), 1000);
   buffer.Insert(episode);
-  gw::learner::HerSampler sampler(gw::config::HerConfig::FUTURE, 4, task->reward());
+  constexpr int kReturnSteps = 3;
+  constexpr float kGamma = 0.9f;
+  gw::learner::HerSampler sampler(gw::config::HerConfig::FUTURE, 4, task->reward(), kReturnSteps,
+                                  kGamma);
   gw::learner::TransitionBatch batch;
   batch.Resize(task->dims(), 64);
   sampler.Sample(buffer, &rng, &batch);
@@ -42,17 +46,25 @@ TEST(HerRelabelling, RewardOfARelabelledGoalIsWhatTheTaskPays) {
       if (episode.observations.col(k) == batch.observations.col(i)) t = k;
     }
     ASSERT_GE(t, 0);
-    // Replay the episode's actions with the relabelled goal as the target.
+    // Replay the episode's actions with the relabelled goal as the target; the task pays the
+    // rewards of steps t + 1 .. t + m, m <= n ending where it reaches the goal or runs out.
     GoalStep s = task->ResetWithTarget(batch.goals.col(i).cast<double>(), 0);
     bool ended_early = false;
-    for (int k = 0; k <= t; ++k) {
+    float task_return = 0, discount = 1;
+    for (int k = 0; k < t + kReturnSteps && k < episode.transitions(); ++k) {
       s = task->Step(episode.actions.col(k));
       if (k < t && s.done) ended_early = true;
       if (ended_early) break;
+      if (k >= t) {
+        task_return += discount * task->reward().Reward(s.reached);
+        discount *= kGamma;
+        if (s.done) break;
+      }
     }
     if (ended_early) continue;  // the task would have stopped before step t + 1
-    EXPECT_EQ(task->reward().Reward(s.reached), batch.rewards(0, i)) << "transition " << t;
+    EXPECT_FLOAT_EQ(task_return, batch.rewards(0, i)) << "transition " << t;
     EXPECT_EQ(s.reached ? 1.0f : 0.0f, batch.terminals(0, i)) << "transition " << t;
+    EXPECT_FLOAT_EQ(s.reached ? 0.0f : discount, batch.discounts(0, i)) << "transition " << t;
     EXPECT_EQ(*s.achieved_goal, batch.next_achieved_goals.col(i)) << "transition " << t;
     reached += s.reached;
     ++checked;

@@ -1,8 +1,10 @@
 // ReplayBuffer and HerSampler: episodes stay whole through wrap-around eviction; the share of
 // relabelled goals is k / (k + 1); a relabelled goal is an achieved goal of a later step of the
-// same episode (future) or its last step (final); rewards and terminals follow GoalReward.
+// same episode (future) or its last step (final); rewards and terminals follow GoalReward;
+// n-step returns stop at the goal or at the episode's end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "learner/her_sampler.h"
@@ -79,7 +81,7 @@ TEST(ReplayBuffer, RefusesMalformedEpisodes) {
 TEST(HerSampler, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
   ReplayBuffer buffer(kDims, 10000);
   for (int id = 1; id <= 30; ++id) buffer.Insert(Tagged(id, 10 + id % 7));
-  HerSampler sampler(gw::config::HerConfig::FUTURE, 4, GoalReward{0.5, -1, 1});
+  HerSampler sampler(gw::config::HerConfig::FUTURE, 4, GoalReward{0.5, -1, 1}, 1, 0.98);
   std::mt19937_64 rng(3);
   TransitionBatch batch;
   batch.Resize(kDims, 256);
@@ -109,9 +111,54 @@ TEST(HerSampler, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
       const bool reached = goal_t == t + 1;
       ASSERT_EQ(batch.terminals(0, i), reached ? 1.0f : 0.0f);
       ASSERT_EQ(batch.rewards(0, i), reached ? 0.0f : -1.0f);
+      ASSERT_EQ(batch.discounts(0, i), reached ? 0.0f : 0.98f);
     }
   }
   EXPECT_NEAR(static_cast<double>(relabelled) / total, 0.8, 0.02);
+}
+
+// n-step targets: R = sum of gamma^k r over m = min(n, steps to the goal, steps to the end)
+// steps, o' = o_(t+m), discount gamma^m, or 0 where the goal was reached.
+TEST(HerSampler, NStepReturnsStopAtTheGoalOrTheEpisodeEnd) {
+  constexpr int kSteps = 3;
+  constexpr float kGamma = 0.9f;
+  ReplayBuffer buffer(kDims, 10000);
+  for (int id = 1; id <= 30; ++id) buffer.Insert(Tagged(id, 6 + id % 5));
+  HerSampler sampler(gw::config::HerConfig::FUTURE, 4, GoalReward{0.5, -1, 1}, kSteps, kGamma);
+  std::mt19937_64 rng(4);
+  TransitionBatch batch;
+  batch.Resize(kDims, 256);
+  int cut_by_goal = 0, cut_by_end = 0, full = 0;
+  for (int round = 0; round < 20; ++round) {
+    sampler.Sample(buffer, &rng, &batch);
+    for (int i = 0; i < batch.size(); ++i) {
+      const int id = static_cast<int>(batch.observations(0, i));
+      const int t = static_cast<int>(batch.observations(1, i));
+      const int transitions = 6 + id % 5;
+      const float g = batch.goals(0, i);
+      const int goal_t = g == -1.0f ? 1 << 20 : static_cast<int>(g) % 1000;
+      const int m = std::min({kSteps, goal_t - t, transitions - t});
+      const bool reached = goal_t <= t + kSteps && goal_t <= transitions;
+      float expected_return = 0, discount = 1;
+      for (int k = 0; k < m; ++k) {
+        const bool hit = reached && k == m - 1;
+        expected_return += discount * (hit ? 0.0f : -1.0f);
+        discount *= kGamma;
+      }
+      ASSERT_EQ(batch.next_observations(1, i), static_cast<float>(t + m)) << "t " << t;
+      ASSERT_EQ(batch.next_achieved_goals(0, i), static_cast<float>(id * 1000 + t + m));
+      ASSERT_FLOAT_EQ(batch.rewards(0, i), expected_return) << "t " << t << " m " << m;
+      ASSERT_EQ(batch.terminals(0, i), reached ? 1.0f : 0.0f);
+      ASSERT_FLOAT_EQ(batch.discounts(0, i), reached ? 0.0f : discount);
+      if (reached && m < kSteps) ++cut_by_goal;
+      if (!reached && m < kSteps) ++cut_by_end;
+      if (m == kSteps) ++full;
+    }
+  }
+  // Every branch of the stopping rule was exercised.
+  EXPECT_GT(cut_by_goal, 100);
+  EXPECT_GT(cut_by_end, 100);
+  EXPECT_GT(full, 100);
 }
 
 TEST(HerSampler, FinalAndNoneStrategies) {
@@ -120,13 +167,13 @@ TEST(HerSampler, FinalAndNoneStrategies) {
   std::mt19937_64 rng(5);
   TransitionBatch batch;
   batch.Resize(kDims, 512);
-  HerSampler final_sampler(gw::config::HerConfig::FINAL, 4, GoalReward{0.5, -1, 1});
+  HerSampler final_sampler(gw::config::HerConfig::FINAL, 4, GoalReward{0.5, -1, 1}, 1, 0.98);
   final_sampler.Sample(buffer, &rng, &batch);
   for (int i = 0; i < batch.size(); ++i) {
     const float g = batch.goals(0, i);
     EXPECT_TRUE(g == -1.0f || g == 1012.0f) << g;
   }
-  HerSampler none(gw::config::HerConfig::NONE, 4, GoalReward{0.5, -1, 1});
+  HerSampler none(gw::config::HerConfig::NONE, 4, GoalReward{0.5, -1, 1}, 1, 0.98);
   none.Sample(buffer, &rng, &batch);
   EXPECT_EQ(batch.goals.maxCoeff(), -1.0f);
 }
