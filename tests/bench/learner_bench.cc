@@ -1,6 +1,6 @@
 // learner_bench: the learner's hot paths on one core with the default networks (actor and
-// critic 3 x 256 ReLU) and the navigation task's dimensions (observation 34, goal 2 + 3, action
-// 2). Prints one JSON object:
+// critic 3 x 256 ReLU) and the dimensions of the default navigation task (TaskEpisodeDims of
+// deploy/config/learner.pbtxt: observation 37, goal 2 + 3, action 2). Prints one JSON object:
 //   updates_per_s        DDPG updates at batch 256 (HER sampling, target computation, critic and
 //                        actor steps, Polyak as configured) per second
 //   updates_per_s_polyak_every_update  the same with a Polyak step after every update
@@ -23,24 +23,25 @@ using gw::learner::VectorF;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-gw::learner::Episode RandomEpisode(int t) {
+gw::learner::Episode RandomEpisode(const gw::learner::EpisodeDims& d, int t) {
   gw::learner::Episode e;
-  e.observations = gw::learner::MatrixF::Random(34, t + 1);
-  e.achieved_goal_inputs = gw::learner::MatrixF::Random(2, t + 1);
-  e.achieved_goals = gw::learner::MatrixF::Random(3, t + 1) * 50;
-  e.actions = gw::learner::MatrixF::Random(2, t);
-  e.goal_input = VectorF::Random(2);
-  e.goal = VectorF::Random(3) * 50;
+  e.observations = gw::learner::MatrixF::Random(d.observation, t + 1);
+  e.achieved_goal_inputs = gw::learner::MatrixF::Random(d.goal_input, t + 1);
+  e.achieved_goals = gw::learner::MatrixF::Random(d.goal, t + 1) * 50;
+  e.actions = gw::learner::MatrixF::Random(d.action, t);
+  e.goal_input = VectorF::Random(d.goal_input);
+  e.goal = VectorF::Random(d.goal) * 50;
   return e;
 }
 
 double UpdatesPerSecond(gw::config::LearnerConfig config, double seconds) {
   config.mutable_replay()->set_capacity(200000);
   config.mutable_rate_limiter()->set_error_buffer(1e12);  // measure the learner, not the limiter
-  gw::learner::Learner learner(config, {34, 2, 3, 2}, VectorF::Constant(2, -1),
-                               VectorF::Constant(2, 1));
+  const gw::learner::EpisodeDims dims = gw::learner::TaskEpisodeDims(config.task());
+  gw::learner::Learner learner(config, dims, VectorF::Constant(dims.action, -1),
+                               VectorF::Constant(dims.action, 1));
   for (int i = 0; i < 100; ++i) {
-    const auto e = RandomEpisode(300);
+    const auto e = RandomEpisode(dims, 300);
     learner.AdmitInsert(e.transitions(), std::chrono::milliseconds(10));
     learner.Ingest(e);
   }
@@ -72,10 +73,11 @@ int main(int argc, char** argv) {
     every.mutable_ddpg()->set_target_update_every_updates(1);
     const double updates_every = UpdatesPerSecond(every, seconds);
 
-    gw::learner::Learner learner(config, {34, 2, 3, 2}, VectorF::Constant(2, -1),
-                                 VectorF::Constant(2, 1));
+    const gw::learner::EpisodeDims dims = gw::learner::TaskEpisodeDims(config.task());
+    gw::learner::Learner learner(config, dims, VectorF::Constant(dims.action, -1),
+                                 VectorF::Constant(dims.action, 1));
     gw::learner::Policy policy(*learner.CurrentPolicy());
-    const VectorF obs = VectorF::Random(34), goal = VectorF::Random(2);
+    const VectorF obs = VectorF::Random(dims.observation), goal = VectorF::Random(dims.goal_input);
     float sink = 0;
     for (int i = 0; i < 1000; ++i) sink += policy.Act(obs, goal)[0];
     int64_t acts = 0;
@@ -87,7 +89,8 @@ int main(int argc, char** argv) {
     const double inference_us = 1e6 * Seconds(Clock::now() - t0) / acts;
 
     gw::learner::Mlp actor = learner.ddpg().actor();
-    const gw::learner::MatrixF batch = gw::learner::MatrixF::Random(36, 256);
+    const gw::learner::MatrixF batch =
+        gw::learner::MatrixF::Random(dims.observation + dims.goal_input, 256);
     actor.Forward(batch);
     int64_t forwards = 0;
     t0 = Clock::now();
@@ -100,9 +103,10 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"updates_per_s\": %.1f, \"updates_per_s_polyak_every_update\": %.1f, "
         "\"inference_us\": %.2f, \"forward_batch_us\": %.1f, \"batch\": %d, "
-        "\"hidden\": [256, 256, 256], \"observation\": 34, \"goal\": 2, \"action\": 2, "
-        "\"checksum\": %.3g}\n",
+        "\"hidden\": [256, 256, 256], \"observation\": %d, \"goal\": %d, \"action\": %d, "
+        "\"return_steps\": %d, \"checksum\": %.3g}\n",
         updates_per_s, updates_every, inference_us, forward_us, config.ddpg().batch_size(),
+        dims.observation, dims.goal_input, dims.action, config.ddpg().return_steps(),
         static_cast<double>(sink));
     return 0;
   } catch (const std::exception& e) {
