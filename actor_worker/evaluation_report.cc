@@ -94,6 +94,9 @@ EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* polic
         trajectory.tip_mm.push_back(task->frame().tip_mm);
       }
       trajectory.outcome = task->outcome();
+      trajectory.target_branch = subtree[k];
+      trajectory.steps = task->steps();
+      trajectory.duration_s = task->steps() * period_s;
       ++branch.episodes;
       ++branch.outcomes[static_cast<int>(task->outcome())];
       branch.episode_seconds += task->steps() * period_s;
@@ -147,6 +150,54 @@ void WriteReportCsv(const EvaluationReport& r, const std::filesystem::path& path
         << b->outcomes[2] << "," << b->outcomes[3] << "," << b->wiggle_per_s() << ","
         << r.policy_version << "\n";
   }
+}
+
+std::string FormatTargetSiteTable(const EvaluationReport& r, const gw::sim::VesselTree& vessel) {
+  struct Count {
+    int success = 0, episodes = 0;
+  };
+  std::vector<Count> trunk(r.branches.size()), side(r.branches.size());
+  for (const EvaluatedTrajectory& t : r.trajectories) {
+    const bool on_trunk =
+        vessel.branches()[t.target_branch].name == r.branches[t.main_branch].main_branch;
+    Count& c = (on_trunk ? trunk : side)[t.main_branch];
+    ++c.episodes;
+    c.success += t.outcome == EpisodeOutcome::kSuccess;
+  }
+  auto cell = [](const Count& c) {
+    char text[48];
+    if (c.episodes == 0) return std::string("-");
+    std::snprintf(text, sizeof text, "%5.1f%% (%d/%d)", 100.0 * c.success / c.episodes, c.success,
+                  c.episodes);
+    return std::string(text);
+  };
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-28s %20s %20s\n", "target site", "on the main branch",
+                "in a side branch");
+  out << line;
+  for (size_t m = 0; m < r.branches.size(); ++m) {
+    std::snprintf(line, sizeof line, "%-28s %20s %20s\n", r.branches[m].main_branch.c_str(),
+                  cell(trunk[m]).c_str(), cell(side[m]).c_str());
+    out << line;
+  }
+  return out.str();
+}
+
+void WriteEpisodesCsv(const EvaluationReport& r, const gw::sim::VesselTree& vessel,
+                      const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << "episode,main_branch,target_branch,target_x_mm,target_y_mm,target_z_mm,outcome,steps,"
+         "duration_s,policy_version\n";
+  for (size_t e = 0; e < r.trajectories.size(); ++e) {
+    const EvaluatedTrajectory& t = r.trajectories[e];
+    out << e << "," << r.branches[t.main_branch].main_branch << ","
+        << vessel.branches()[t.target_branch].name << "," << t.target_mm.x() << ","
+        << t.target_mm.y() << "," << t.target_mm.z() << "," << gw::learner::OutcomeName(t.outcome)
+        << "," << t.steps << "," << t.duration_s << "," << r.policy_version << "\n";
+  }
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
 }
 
 void DrawReportTrajectories(const EvaluationReport& r, const gw::sim::VesselTree& vessel,

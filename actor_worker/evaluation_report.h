@@ -32,7 +32,10 @@ struct BranchEvaluation {
 };
 
 struct EvaluatedTrajectory {
-  int main_branch = -1;  // index into EvaluationReport::branches
+  int main_branch = -1;    // index into EvaluationReport::branches
+  int target_branch = -1;  // vessel branch holding the target: the main branch or a side branch
+  int steps = 0;
+  double duration_s = 0;
   Eigen::Vector3d target_mm = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> tip_mm;
   gw::learner::EpisodeOutcome outcome = gw::learner::EpisodeOutcome::kTimeout;
@@ -55,6 +58,13 @@ EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* polic
 
 std::string FormatReportTable(const EvaluationReport& report);
 void WriteReportCsv(const EvaluationReport& report, const std::filesystem::path& path);
+// Success per main branch split by where the target lies: on the main branch itself (the
+// vein's trunk) or in one of its side branches, which need a second turn of the tip.
+std::string FormatTargetSiteTable(const EvaluationReport& report,
+                                  const gw::sim::VesselTree& vessel);
+// One row per episode: main branch, target branch and position, outcome, steps, duration.
+void WriteEpisodesCsv(const EvaluationReport& report, const gw::sim::VesselTree& vessel,
+                      const std::filesystem::path& path);
 // Tip trajectories over the vessel tree (frontal and lateral), green for successes, red for
 // failures, targets as circles.
 void DrawReportTrajectories(const EvaluationReport& report, const gw::sim::VesselTree& vessel,

@@ -1,7 +1,8 @@
 // gw-eval: the evaluation report of a trained policy (actor_worker/evaluation_report.h):
 // N noise-free episodes per main branch of the vessel tree; prints the per-branch table (like
-// the paper's Table 1) and writes it as CSV, with a picture of the tip trajectories (like its
-// Fig. 5).
+// the paper's Table 1) and a second one splitting each branch's success by target site (the
+// vein's trunk or a side branch), writes both CSVs (evaluation.csv per branch, episodes.csv per
+// episode) and a picture of the tip trajectories (like its Fig. 5).
 //
 //   gw-eval --run-dir DIR [--checkpoint FILE] [--targets-per-branch N] [--out DIR]
 //           [--actor-config FILE] [--seed S]
@@ -67,11 +68,13 @@ int Run(const gw::deploy::CommandLine& cli) {
           last = now;
         }
       });
-  std::cout << gw::actor::FormatReportTable(report);
+  std::cout << gw::actor::FormatReportTable(report) << "\n"
+            << gw::actor::FormatTargetSiteTable(report, vessel);
   gw::actor::WriteReportCsv(report, out / "evaluation.csv");
+  gw::actor::WriteEpisodesCsv(report, vessel, out / "episodes.csv");
   gw::actor::DrawReportTrajectories(report, vessel, out / "trajectories.png");
-  spdlog::info("wrote {} and {}", (out / "evaluation.csv").string(),
-               (out / "trajectories.png").string());
+  spdlog::info("wrote {}, {} and {}", (out / "evaluation.csv").string(),
+               (out / "episodes.csv").string(), (out / "trajectories.png").string());
   return 0;
 }
 

@@ -1,12 +1,14 @@
 // gw-train-local and gw-eval as a user runs them, on the liver model with short episodes:
 // train, Ctrl-C (a final checkpoint, exit 0), --resume (continues from that checkpoint, the CSV
-// files grow, evaluation rounds continue), then gw-eval on the run; bad input meets clear
-// errors.
+// files grow, evaluation rounds continue), then gw-eval on the run (its per-episode rows add up
+// to its table); bad input meets clear errors.
 #include <gtest/gtest.h>
 
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
@@ -32,6 +34,43 @@ int Lines(const fs::path& p) {
   std::string line;
   while (std::getline(in, line)) ++n;
   return n;
+}
+
+std::vector<std::vector<std::string>> CsvRows(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// gw-eval's per-episode rows add up to its per-branch table, and every target lies in the
+// subtree of its main branch (the liver's side branches are named after their vein).
+void ExpectEpisodesAgreeWithTable(const fs::path& eval_dir) {
+  std::map<std::string, std::pair<int, int>> counted;  // main branch -> (episodes, successes)
+  for (const auto& row : CsvRows(eval_dir / "episodes.csv")) {
+    ASSERT_EQ(row.size(), 10u);
+    EXPECT_EQ(row[2].rfind(row[1], 0), 0u) << row[2] << " is not in " << row[1];
+    EXPECT_TRUE(row[6] == "success" || row[6] == "wrong_branch" || row[6] == "entanglement" ||
+                row[6] == "timeout")
+        << row[6];
+    EXPECT_GE(std::stoi(row[7]), 1);
+    EXPECT_LE(std::stoi(row[7]), 15);
+    ++counted[row[1]].first;
+    counted[row[1]].second += row[6] == "success";
+  }
+  for (const auto& row : CsvRows(eval_dir / "evaluation.csv")) {
+    if (row[0] == "all") continue;
+    ASSERT_TRUE(counted.count(row[0])) << row[0];
+    EXPECT_EQ(counted[row[0]].first, std::stoi(row[1])) << row[0];
+    EXPECT_EQ(counted[row[0]].second, std::stoi(row[4])) << row[0];
+  }
 }
 
 class TrainLocalCli : public ::testing::Test {
@@ -114,7 +153,9 @@ TEST_F(TrainLocalCli, InterruptResumeAndEvaluate) {
     EXPECT_NE(p.Output().find("vena_hepatica_dextra"), std::string::npos) << p.Output();
   }
   EXPECT_EQ(Lines(fs::path(run) / "eval" / "evaluation.csv"), 1 + 3 + 1);  // header, 3 veins, all
+  EXPECT_EQ(Lines(fs::path(run) / "eval" / "episodes.csv"), 1 + 3 * 2);    // header, 2 per vein
   EXPECT_TRUE(fs::exists(fs::path(run) / "eval" / "trajectories.png"));
+  ExpectEpisodesAgreeWithTable(fs::path(run) / "eval");
 }
 
 TEST_F(TrainLocalCli, BadInputMeetsClearErrors) {
