@@ -41,17 +41,24 @@ NavigationTask::NavigationTask(const gw::config::TaskConfig& task, WireEnvironme
   if (navigable_.empty()) {
     throw std::invalid_argument("vessel '" + vessel.name() + "' has no navigable branch to target");
   }
-  // Projected extent of every tube (centreline points +- radius), relative to the insertion.
+  // Projected extent of every tube (centreline points +- radius), relative to the insertion;
+  // the same along the viewing axis for observe_depth.
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e18), hi = -lo;
+  double depth_lo = 1e18, depth_hi = -1e18;
   for (const gw::sim::BranchSpec& b : vessel.branches()) {
     for (size_t i = 0; i < b.points_mm.size(); ++i) {
       const Eigen::Vector2d p = wire_->ProjectToImage(b.points_mm[i]);
       lo = lo.cwiseMin(p - Eigen::Vector2d::Constant(b.radii_mm[i]));
       hi = hi.cwiseMax(p + Eigen::Vector2d::Constant(b.radii_mm[i]));
+      const double depth = wire_->DepthOf(b.points_mm[i]);
+      depth_lo = std::min(depth_lo, depth - b.radii_mm[i]);
+      depth_hi = std::max(depth_hi, depth + b.radii_mm[i]);
     }
   }
   image_centre_mm_ = 0.5 * (lo + hi);
   image_half_extent_mm_ = (0.5 * (hi - lo)).cwiseMax(1.0);
+  depth_centre_mm_ = 0.5 * (depth_lo + depth_hi);
+  depth_half_extent_mm_ = std::max(1.0, 0.5 * (depth_hi - depth_lo));
   const gw::learner::EpisodeDims d = dims();
   observation_.setZero(d.observation);
   achieved_goal_input_.setZero(d.goal_input);
@@ -66,6 +73,10 @@ gw::learner::EpisodeDims NavigationTask::dims() const {
 
 Eigen::Vector2d NavigationTask::NormalizeImage(const Eigen::Vector2d& p) const {
   return (p - image_centre_mm_).cwiseQuotient(image_half_extent_mm_);
+}
+
+double NavigationTask::NormalizeDepth(double depth_mm) const {
+  return (depth_mm - depth_centre_mm_) / depth_half_extent_mm_;
 }
 
 std::string NavigationTask::goal_label() const {
@@ -128,7 +139,10 @@ GoalStep NavigationTask::ResetWithTarget(const Eigen::Vector3d& target_mm, int t
   target_mm_ = target_mm;
   target_branch_ = target_branch;
   goal_ = target_mm.cast<float>();
-  goal_input_ = NormalizeImage(wire_->ProjectToImage(target_mm)).cast<float>();
+  goal_input_.head<2>() = NormalizeImage(wire_->ProjectToImage(target_mm)).cast<float>();
+  if (task_.observe_depth()) {
+    goal_input_[2] = static_cast<float>(NormalizeDepth(wire_->DepthOf(target_mm)));
+  }
   frame_ = &wire_->Reset();
   steps_ = 0;
   entangled_ = false;
@@ -180,7 +194,13 @@ GoalStep NavigationTask::Finish(bool reached) {
     observation_[k++] = static_cast<float>(frame_->inserted_mm / image_half_extent_mm_.maxCoeff());
   }
   achieved_goal_ = frame_->tip_mm.cast<float>();
-  achieved_goal_input_ = NormalizeImage(wire_->ProjectToImage(frame_->tip_mm)).cast<float>();
+  achieved_goal_input_.head<2>() =
+      NormalizeImage(wire_->ProjectToImage(frame_->tip_mm)).cast<float>();
+  if (task_.observe_depth()) {
+    const float tip_depth = static_cast<float>(NormalizeDepth(wire_->DepthOf(frame_->tip_mm)));
+    observation_[k++] = tip_depth;
+    achieved_goal_input_[2] = tip_depth;
+  }
   const bool done = reached || steps_ >= task_.max_episode_steps();
   if (done) {
     const gw::sim::VesselTree& vessel = wire_->vessel();

@@ -10,9 +10,11 @@
 //    tracker delivered them, i.e. each delayed by its own draw of the tracking delay, (x, z) on
 //    the image plane relative to the insertion point; then the last A actions ([-1, 1]); then,
 //    if asked, the manipulator's base angle as (cos, sin) and its inserted length over the
-//    larger half extent (undelayed: the manipulator reads its own encoders).
+//    larger half extent (undelayed: the manipulator reads its own encoders); then, with the
+//    observe_depth diagnosis, the tip's depth along the viewing axis (true, undelayed).
 //  - Goal input: the target projected to the image plane the same way; achieved goal input:
-//    the tip, projected the same way (so a relabelled goal is exactly a target that lay there).
+//    the tip, projected the same way (so a relabelled goal is exactly a target that lay there);
+//    with observe_depth both get their depth as a third value.
 //  - Normalisation of image coordinates to [-1, 1]: (0, 0) is the centre of the vessel tree's
 //    projected extent, +-1 its edges (per axis).
 //  - Tracking delay: normal(mean_s, variance_s2), clipped at 0; the delayed frame is
@@ -67,6 +69,9 @@ class NavigationTask : public GoalEnvironment {
   Eigen::Vector2d NormalizeImage(const Eigen::Vector2d& p_image_mm) const;
   const Eigen::Vector2d& image_centre_mm() const { return image_centre_mm_; }
   const Eigen::Vector2d& image_half_extent_mm() const { return image_half_extent_mm_; }
+  // Depth (mm from the insertion point, WireEnvironment::DepthOf) -> normalised [-1, 1] over
+  // the tree's depth extent; only observe_depth uses it.
+  double NormalizeDepth(double depth_mm) const;
 
  private:
   struct TrackedFrame {
@@ -85,6 +90,7 @@ class NavigationTask : public GoalEnvironment {
   std::vector<int> navigable_;
   std::vector<double> cumulative_length_mm_;
   Eigen::Vector2d image_centre_mm_, image_half_extent_mm_;
+  double depth_centre_mm_ = 0, depth_half_extent_mm_ = 1;
 
   const WireFrame* frame_ = nullptr;
   std::deque<TrackedFrame> true_frames_;               // recent frames, newest last

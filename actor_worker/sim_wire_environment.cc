@@ -10,6 +10,11 @@ SimWireEnvironment::SimWireEnvironment(const gw::config::SimConfig& sim,
       limits_{task.max_rotation_speed_rad_s(), task.max_translation_speed_mm_s()},
       simulator_(std::make_unique<gw::sim::Simulator>(sim, vessel, period_s_, limits_)) {
   origin_ = simulator_->carm().ToIsocenterMm(vessel.insertion().point_mm);
+  depth_origin_mm_ = simulator_->carm().DepthMm(vessel.insertion().point_mm);
+}
+
+double SimWireEnvironment::DepthOf(const Eigen::Vector3d& p) const {
+  return simulator_->carm().DepthMm(p) - depth_origin_mm_;
 }
 
 Eigen::Vector2d SimWireEnvironment::ProjectToImage(const Eigen::Vector3d& p) const {

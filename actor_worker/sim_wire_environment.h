@@ -17,6 +17,7 @@ class SimWireEnvironment : public WireEnvironment {
 
   const gw::sim::VesselTree& vessel() const override { return vessel_; }
   Eigen::Vector2d ProjectToImage(const Eigen::Vector3d& p_world_mm) const override;
+  double DepthOf(const Eigen::Vector3d& p_world_mm) const override;
   gw::sim::ActionLimits limits() const override { return limits_; }
   double control_period_s() const override { return period_s_; }
   const WireFrame& Reset() override;
@@ -32,6 +33,7 @@ class SimWireEnvironment : public WireEnvironment {
   gw::sim::ActionLimits limits_;
   std::unique_ptr<gw::sim::Simulator> simulator_;
   Eigen::Vector2d origin_;
+  double depth_origin_mm_ = 0;
   WireFrame frame_;
 };
 

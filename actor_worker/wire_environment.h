@@ -29,6 +29,9 @@ class WireEnvironment {
   virtual const gw::sim::VesselTree& vessel() const = 0;
   // Image-plane (x, z) of a world point, relative to the insertion point (mm).
   virtual Eigen::Vector2d ProjectToImage(const Eigen::Vector3d& p_world_mm) const = 0;
+  // Depth of a world point along the viewing axis, relative to the insertion point (mm): what
+  // one projection cannot show (the task's observe_depth diagnosis).
+  virtual double DepthOf(const Eigen::Vector3d& p_world_mm) const = 0;
   virtual gw::sim::ActionLimits limits() const = 0;
   virtual double control_period_s() const = 0;
   virtual const WireFrame& Reset() = 0;

@@ -14,7 +14,8 @@ GoalReward GoalRewardFor(const gw::config::TaskConfig& task) {
 EpisodeDims TaskEpisodeDims(const gw::config::TaskConfig& task) {
   const int tracking = task.observation_history() * task.tracking_points() * 2;
   const int manipulator = task.observe_manipulator() ? 3 : 0;
-  return {tracking + 2 * task.action_history() + manipulator, 2, 3, 2};
+  const int depth = task.observe_depth() ? 1 : 0;
+  return {tracking + 2 * task.action_history() + manipulator + depth, 2 + depth, 3, 2};
 }
 
 void TaskActionLimits(const gw::config::TaskConfig& task, VectorF* low, VectorF* high) {

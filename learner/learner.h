@@ -90,7 +90,8 @@ class Learner {
 GoalReward GoalRewardFor(const gw::config::TaskConfig& task);
 // The episode dimensions of the navigation task a config defines (actor_worker/navigation_task.h
 // lays the observation out): observation = history x tracking points x 2 + action history x 2
-// (+ 3 with observe_manipulator), goal input 2 (image plane), goal 3 (mm), action 2.
+// (+ 3 with observe_manipulator, + 1 with observe_depth), goal input 2 (image plane; 3 with
+// observe_depth), goal 3 (mm), action 2.
 EpisodeDims TaskEpisodeDims(const gw::config::TaskConfig& task);
 // Physical action limits: +-max rotation speed (rad/s), +-max translation speed (mm/s).
 void TaskActionLimits(const gw::config::TaskConfig& task, VectorF* low, VectorF* high);

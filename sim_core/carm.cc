@@ -10,9 +10,12 @@ CArm::CArm(const CArmGeometry& geometry) : g_(geometry) {
   depth_axis_ = Eigen::Vector3d(-std::sin(a), std::cos(a), 0);  // from source to detector
 }
 
+double CArm::DepthMm(const Eigen::Vector3d& p) const {
+  return (p - g_.isocenter_mm).dot(depth_axis_);
+}
+
 double CArm::MagnificationAt(const Eigen::Vector3d& p) const {
-  const double depth = (p - g_.isocenter_mm).dot(depth_axis_);  // > 0 towards the detector
-  return g_.source_to_image_mm / (g_.source_to_isocenter_mm + depth);
+  return g_.source_to_image_mm / (g_.source_to_isocenter_mm + DepthMm(p));
 }
 
 Eigen::Vector2d CArm::ProjectToDetector(const Eigen::Vector3d& p) const {

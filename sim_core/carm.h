@@ -17,7 +17,7 @@ struct CArmGeometry {
   double source_to_isocenter_mm = 800.0;  // magnification 1.5
   double lao_deg = 0.0;                   // 0 = anterior-posterior view
   Eigen::Vector3d isocenter_mm = Eigen::Vector3d::Zero();
-  double pixel_pitch_mm = 0.3;            // detector pixel
+  double pixel_pitch_mm = 0.3;  // detector pixel
   int width_px = 512, height_px = 512;
 };
 
@@ -34,6 +34,8 @@ class CArm {
   Eigen::Vector2d ToPixel(const Eigen::Vector3d& p_world_mm) const;
   // Local magnification at depth of a point (for drawing radii).
   double MagnificationAt(const Eigen::Vector3d& p_world_mm) const;
+  // Depth of a point along the viewing axis, from the isocentre (mm, > 0 towards the detector).
+  double DepthMm(const Eigen::Vector3d& p_world_mm) const;
 
  private:
   CArmGeometry g_;

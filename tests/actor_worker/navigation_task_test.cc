@@ -27,6 +27,9 @@ class ScriptedWire : public WireEnvironment {
     const Eigen::Vector3d& ins = vessel_.insertion().point_mm;
     return {p.x() - ins.x(), p.z() - ins.z()};
   }
+  double DepthOf(const Eigen::Vector3d& p) const override {
+    return p.y() - vessel_.insertion().point_mm.y();
+  }
   gw::sim::ActionLimits limits() const override { return {6.28, 10.0}; }
   double control_period_s() const override { return 0.1; }
   const WireFrame& Reset() override {
@@ -140,6 +143,36 @@ TEST_F(NavigationTaskTest, ManipulatorStateFollowsTheActionsUndelayed) {
   EXPECT_NEAR(o[34], std::cos(angle_rad), 1e-6);
   EXPECT_NEAR(o[35], std::sin(angle_rad), 1e-6);
   EXPECT_NEAR(o[36], 12.0 / extent_mm, 1e-6);
+}
+
+TEST_F(NavigationTaskTest, DepthDiagnosisAddsTheDepthsOfTipAndTarget) {
+  gw::config::TaskConfig t = Task(false);
+  t.set_observe_depth(true);
+  NavigationTask task(t, &wire_, 1);
+  ASSERT_EQ(task.dims().observation, 3 * 5 * 2 + 2 * 2 + 1);
+  ASSERT_EQ(task.dims().goal_input, 3);
+  // The tree's depth extent maps to [-1, 1].
+  gw::sim::Vec3 lo, hi;
+  vessel_.Bounds(&lo, &hi);
+  const double insertion_y = vessel_.insertion().point_mm.y();
+  EXPECT_NEAR(task.NormalizeDepth(lo.y() - insertion_y), -1, 1e-9);
+  EXPECT_NEAR(task.NormalizeDepth(hi.y() - insertion_y), 1, 1e-9);
+
+  // A target 1.5 mm behind the centreline: same image position, larger depth.
+  const Eigen::Vector3d on_axis = vessel_.PointAlong(1, 40);
+  const Eigen::Vector3d target = on_axis + Eigen::Vector3d(0, 1.5, 0);
+  task.ResetWithTarget(target, 1);
+  EXPECT_TRUE(task.goal_input().head<2>().isApprox(
+      task.NormalizeImage(wire_.ProjectToImage(target)).cast<float>()));
+  EXPECT_NEAR(task.goal_input()[2], task.NormalizeDepth(target.y() - insertion_y), 1e-6);
+  EXPECT_GT(task.goal_input()[2], task.NormalizeDepth(on_axis.y() - insertion_y));
+
+  VectorF push(2);
+  push << 0.0f, 1.0f;
+  const GoalStep s = task.Step(push);
+  const double tip_depth = task.NormalizeDepth(task.frame().tip_mm.y() - insertion_y);
+  EXPECT_NEAR((*s.observation)[34], tip_depth, 1e-6);
+  EXPECT_NEAR((*s.achieved_goal_input)[2], tip_depth, 1e-6);
 }
 
 TEST_F(NavigationTaskTest, TrackingDelayInterpolatesBetweenFrames) {

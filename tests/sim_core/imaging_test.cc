@@ -2,9 +2,8 @@
 // and determinism.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
 
 #include "sim_core/carm.h"
 #include "sim_core/fluoroscopy.h"
@@ -32,6 +31,10 @@ TEST(CArm, PerspectiveProjectionMatchesItsClosedForm) {
   CArmGeometry lao = g;
   lao.lao_deg = 90;
   EXPECT_NEAR(CArm(lao).ToIsocenterMm(Vec3(0, 10, 0)).x(), 10.0 * 1200.0 / 800.0 / 1.5, 1e-9);
+  // Depth runs from the source to the detector: +y in the AP view, -x at LAO 90 deg.
+  EXPECT_NEAR(carm.DepthMm(deeper), 100.0, 1e-12);
+  EXPECT_NEAR(carm.DepthMm(p), 0.0, 1e-12);
+  EXPECT_NEAR(CArm(lao).DepthMm(Vec3(-7, 3, 5)), 7.0, 1e-12);
 }
 
 double MeanAround(const cv::Mat& frame, const Eigen::Vector2d& px, int r) {
@@ -51,7 +54,7 @@ TEST(Fluoroscopy, WireIsDarkerThanContrastDarkerThanTissueAndNoiseIsSeeded) {
   renderer.Render(wire, 0.445, 2, &c);
   ASSERT_EQ(a.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);  // same frame index: identical
-  EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);    // another index: other noise
+  EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);   // another index: other noise
   const double on_wire = MeanAround(a, carm.ToPixel(Vec3(0, 0, -10)), 1);
   const double in_vessel = MeanAround(a, carm.ToPixel(Vec3(2.5, 0, -10)), 1);
   const double tissue = MeanAround(a, carm.ToPixel(Vec3(30, 0, -10)), 3);
