@@ -18,24 +18,13 @@
 #include "idl/dds/participant.h"
 #include "learner/episode_chunks.h"
 #include "learner/learner.h"
+#include "tests/bench/random_episode.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using gw::learner::MatrixF;
 using gw::learner::VectorF;
 namespace wire = gw::rl::v1;
-
-gw::learner::Episode RandomEpisode(const gw::learner::EpisodeDims& dims, int t) {
-  gw::learner::Episode e;
-  e.observations = MatrixF::Random(dims.observation, t + 1);
-  e.achieved_goal_inputs = MatrixF::Random(2, t + 1);
-  e.achieved_goals = MatrixF::Random(3, t + 1) * 50;
-  e.actions = MatrixF::Random(2, t);
-  e.goal_input = VectorF::Random(2);
-  e.goal = VectorF::Random(3) * 50;
-  return e;
-}
 
 }  // namespace
 
@@ -73,8 +62,8 @@ int main(int argc, char** argv) {
     std::vector<wire::EpisodeChunk> templates;
     for (int i = 0; i < 16; ++i) {
       uint64_t seq = 0;
-      templates.push_back(
-          gw::learner::SplitEpisode(RandomEpisode(dims, 300), dims, 0, 0, &seq, 60000)[0]);
+      templates.push_back(gw::learner::SplitEpisode(gw::bench::RandomEpisode(dims, 300), dims, 0, 0,
+                                                    &seq, 60000)[0]);
     }
     std::atomic<bool> stop{false};
     std::thread flood([&] {

@@ -15,6 +15,7 @@
 #include "deploy/runtime/process_config.h"
 #include "idl/config/config_loader.h"
 #include "learner/learner.h"
+#include "tests/bench/random_episode.h"
 
 namespace {
 
@@ -23,17 +24,6 @@ using gw::learner::VectorF;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-gw::learner::Episode RandomEpisode(const gw::learner::EpisodeDims& d, int t) {
-  gw::learner::Episode e;
-  e.observations = gw::learner::MatrixF::Random(d.observation, t + 1);
-  e.achieved_goal_inputs = gw::learner::MatrixF::Random(d.goal_input, t + 1);
-  e.achieved_goals = gw::learner::MatrixF::Random(d.goal, t + 1) * 50;
-  e.actions = gw::learner::MatrixF::Random(d.action, t);
-  e.goal_input = VectorF::Random(d.goal_input);
-  e.goal = VectorF::Random(d.goal) * 50;
-  return e;
-}
-
 double UpdatesPerSecond(gw::config::LearnerConfig config, double seconds) {
   config.mutable_replay()->set_capacity(200000);
   config.mutable_rate_limiter()->set_error_buffer(1e12);  // measure the learner, not the limiter
@@ -41,7 +31,7 @@ double UpdatesPerSecond(gw::config::LearnerConfig config, double seconds) {
   gw::learner::Learner learner(config, dims, VectorF::Constant(dims.action, -1),
                                VectorF::Constant(dims.action, 1));
   for (int i = 0; i < 100; ++i) {
-    const auto e = RandomEpisode(dims, 300);
+    const auto e = gw::bench::RandomEpisode(dims, 300);
     learner.AdmitInsert(e.transitions(), std::chrono::milliseconds(10));
     learner.Ingest(e);
   }
