@@ -12,6 +12,7 @@ namespace {
 // from the tip to the base; m_i measured from the transported d1_{i-1} to d1_i about t_i).
 // Checked against finite differences of the transported frames in rod_energy_test.
 constexpr double kTwistSign = 1.0;
+constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
@@ -35,7 +36,7 @@ RodStepper::RodStepper(const WireModel& model, const VesselTree* vessel, LinearS
       ref_twist_n_(model.num_nodes()),
       lambda_n_(model.num_nodes(), 0.0),
       normal_n_(model.num_nodes(), Vec3::Zero()),
-      damping_(4 * model.num_nodes()) {}
+      damping_start_(6 * model.num_nodes(), 0.0) {}
 
 // Emits every elastic residual (stretch per edge, bend x2 and twist per vertex) of the active
 // wire as emit(rows, k, dofs, J, r); J is row-major rows x k, only filled if `jacobian`.
@@ -172,16 +173,11 @@ double RodStepper::ElasticGradient(const RodState& state, std::vector<double>* g
   return energy;
 }
 
-void RodStepper::RecordDampingJacobians(const RodState& state) {
-  num_damping_ = 0;
-  const double s = std::sqrt(damping_weight_);
-  ElasticResiduals(state.num_active, x_n_, theta_n_, state.d1, state.ref_twist_rad, true,
-                   [&](int rows, int k, const int* dofs, const double* J, const double*) {
-                     DampingTerm& term = damping_[num_damping_++];
-                     term.rows = rows;
-                     term.k = k;
-                     for (int c = 0; c < k; ++c) term.dofs[c] = dofs[c];
-                     for (int e = 0; e < rows * k; ++e) term.jacobian[e] = s * J[e];
+void RodStepper::RecordDampingReference(const RodState& state) {
+  num_damping_rows_ = 0;
+  ElasticResiduals(state.num_active, x_n_, theta_n_, state.d1, state.ref_twist_rad, false,
+                   [&](int rows, int, const int*, const double*, const double* r) {
+                     for (int a = 0; a < rows; ++a) damping_start_[num_damping_rows_++] = r[a];
                    });
 }
 
@@ -199,15 +195,42 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
   if (!full) TransportFrames(state);
   const std::vector<Vec3>& d1s = full ? state.d1 : d1_trial_;
   const std::vector<double>& twists = full ? state.ref_twist_rad : ref_twist_trial_;
+  // Stiffness damping beta/(2h) |r(q) - r(q_n)|^2 on the same residuals: a damping of strain
+  // rates, so it resists deforming the wire and never moving or turning it rigidly. (Damping
+  // the residuals linearised at q_n, beta/(2h) |J_n dq|^2, does resist finite rotations: with
+  // the near-inextensible EA, turning the angled tip by 0.1 rad per sub-step lagged the tip
+  // seconds behind the base, measured.) Both terms share J, so one residual carries them:
+  // J' = c J and r' = (r + s^2 (r - r_n)) / c with c^2 = 1 + s^2 give the gradient
+  // J^T (r + s^2 (r - r_n)) and the Gauss-Newton Hessian (1 + s^2) J^T J; the energy is
+  // corrected to 1/2 |r|^2 + s^2/2 |r - r_n|^2.
+  const bool damped = with_dynamics && damping_weight_ > 0;
+  const double s2 = damped ? damping_weight_ : 0.0;
+  const double c = std::sqrt(1 + s2);
+  int row = 0;
   ElasticResiduals(n, x_trial_, theta_trial_, d1s, twists, full,
                    [&](int rows, int k, const int* dofs, const double* J, const double* r) {
-                     if (full) {
-                       system_.AddResidual(rows, k, dofs, J, r);
-                     } else {
-                       double e = 0;
-                       for (int a = 0; a < rows; ++a) e += 0.5 * r[a] * r[a];
-                       system_.AddEnergy(e);
+                     double e = 0;
+                     double rc[BandSystem::kMaxResidualRows];
+                     for (int a = 0; a < rows; ++a) {
+                       const double dr = damped ? r[a] - damping_start_[row + a] : 0.0;
+                       e += 0.5 * r[a] * r[a] + 0.5 * s2 * dr * dr;
+                       rc[a] = (r[a] + s2 * dr) / c;
                      }
+                     row += rows;
+                     if (!full) {
+                       system_.AddEnergy(e);
+                       return;
+                     }
+                     if (!damped) {
+                       system_.AddResidual(rows, k, dofs, J, r);
+                       return;
+                     }
+                     double Jc[BandSystem::kMaxResidualRows * BandSystem::kMaxResidualDofs];
+                     for (int a = 0; a < rows * k; ++a) Jc[a] = c * J[a];
+                     system_.AddResidual(rows, k, dofs, Jc, rc);
+                     double added = 0;
+                     for (int a = 0; a < rows; ++a) added += 0.5 * rc[a] * rc[a];
+                     system_.AddEnergy(e - added);
                    });
 
   if (full) {
@@ -244,28 +267,6 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
       system_.AddDiagonal(
           4 * i + 3, 0.0, (inertia / (h * h)) * dt + (p.rayleigh_mass * inertia / h) * dn,
           0.5 * (inertia / (h * h)) * dt * dt + 0.5 * (p.rayleigh_mass * inertia / h) * dn * dn);
-    }
-    // Stiffness damping beta/(2h) |J_n dq|^2 with dq over every DOF (Dirichlet ones move too).
-    double r[BandSystem::kMaxResidualRows];
-    for (int t = 0; t < num_damping_; ++t) {
-      const DampingTerm& term = damping_[t];
-      for (int a = 0; a < term.rows; ++a) {
-        double v = 0;
-        for (int c = 0; c < term.k; ++c) {
-          const int d = term.dofs[c];
-          const double dq = (d & 3) == 3 ? theta_trial_[d >> 2] - theta_n_[d >> 2]
-                                         : x_trial_[d >> 2][d & 3] - x_n_[d >> 2][d & 3];
-          v += term.jacobian[a * term.k + c] * dq;
-        }
-        r[a] = v;
-      }
-      if (full) {
-        system_.AddResidualGradient(term.rows, term.k, term.dofs, term.jacobian, r);
-      } else {
-        double e = 0;
-        for (int a = 0; a < term.rows; ++a) e += 0.5 * r[a] * r[a];
-        system_.AddEnergy(e);
-      }
     }
   }
 
@@ -345,7 +346,11 @@ void RodStepper::TransportFrames(const RodState& state) {
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 t0 = (x_trial_[i] - x_trial_[i - 1]).normalized();
     const Vec3 t1 = (x_trial_[i + 1] - x_trial_[i]).normalized();
-    ref_twist_trial_[i] = ReferenceTwist(t0, t1, d1_trial_[i - 1], d1_trial_[i]);
+    // Unwrapped against the state's value: the angle itself lies in (-pi, pi], but the twist
+    // energy must not jump by 2 pi when a sharply bent vertex carries it across +-pi.
+    const double fresh = ReferenceTwist(t0, t1, d1_trial_[i - 1], d1_trial_[i]);
+    ref_twist_trial_[i] =
+        state.ref_twist_rad[i] + std::remainder(fresh - state.ref_twist_rad[i], 2 * kPi);
   }
 }
 
@@ -433,9 +438,10 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
     normal_n_[i] = q.outward;
   }
 
-  // Constant Hessian part: inertia diagonal + beta/h J_n^T J_n.
+  // Constant Hessian part: the inertia diagonal. The stiffness damping is evaluated per
+  // iterate, against the residuals at the start of the sub-step.
   damping_weight_ = p.rayleigh_stiffness / h;
-  RecordDampingJacobians(*state);
+  RecordDampingReference(*state);
   base_.Reset(4 * free_nodes, 4 * n - 1);
   for (int i = 0; i < free_nodes; ++i) {
     const double m = model_.mass[i];
@@ -443,11 +449,6 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
     for (int a = 0; a < 3; ++a) base_.AddDiagonal(4 * i + a, hm, 0, 0);
     const double inertia = model_.twist_inertia[i];
     base_.AddDiagonal(4 * i + 3, inertia / (h * h) + p.rayleigh_mass * inertia / h, 0, 0);
-  }
-  const double zero[BandSystem::kMaxResidualRows] = {};
-  for (int t = 0; t < num_damping_; ++t) {
-    const DampingTerm& term = damping_[t];
-    base_.AddResidual(term.rows, term.k, term.dofs, term.jacobian, zero);
   }
 
   // What a failure must restore besides x_n_ / theta_n_: the frames Minimise transports.

@@ -1,13 +1,14 @@
 // One backward-Euler sub-step of the wire: minimise the incremental potential
 //   Phi(q) = 1/2 |x - x_n - h v_n|^2_M / h^2 + alpha/(2h) |x - x_n|^2_M     (inertia, mass damping)
-//          + E_elastic(q) + beta/(2h) |J_n (q - q_n)|^2                     (stiffness damping)
+//          + E_elastic(q) + beta/(2h) |r(q) - r(q_n)|^2                     (stiffness damping)
 //          + E_contact(x) + D_friction(x)
 // over the free DOFs by Newton's method with a Gauss-Newton Hessian (plus the lateral stiffness
 // of edges in tension) and a line search that interpolates the energy along the step; trial
 // energies transport the twist frames to the trial positions, so the energy searched is the
-// one whose gradient gave the direction. J_n is the elastic residual Jacobian at the start of the
-// sub-step, so the damping is Rayleigh's C = alpha M + beta K as BeamAdapter applies it (defaults
-// 0.1 M + 0.2 K). Contact: penalty 1/2 k g^2 on the signed gap g = lumen margin - contact radius (<
+// one whose gradient gave the direction. r is the vector of elastic residuals (strains scaled so
+// that E_elastic = 1/2 |r|^2), so to first order the damping is Rayleigh's C = alpha M + beta K
+// as BeamAdapter applies it (defaults 0.1 M + 0.2 K), and like BeamAdapter's corotational beams
+// it damps strain rates only: a rigid motion or turn of the wire is not damped. Contact: penalty 1/2 k g^2 on the signed gap g = lumen margin - contact radius (<
 // 0 when the wire presses into the wall), each node tested only against its tracked vessel segment
 // and the segments within two hops of it (VesselTree::QueryNear). Friction: smoothed Coulomb with
 // the normal force and the tangent plane lagged from the start of the sub-step (IPC, Li et al.
@@ -80,7 +81,7 @@ class RodStepper {
   enum class Mode { kEnergy, kFull };
   double Evaluate(Mode mode, const StepParameters& p, const ExternalForces& external,
                   const RodState& state, bool with_dynamics);
-  void RecordDampingJacobians(const RodState& state);
+  void RecordDampingReference(const RodState& state);
   template <class Emit>
   void ElasticResiduals(int n, const std::vector<Vec3>& x, const std::vector<double>& theta,
                         const std::vector<Vec3>& d1, const std::vector<double>& ref_twist,
@@ -93,7 +94,7 @@ class RodStepper {
   const WireModel& model_;
   const VesselTree* vessel_;
   BandSystem system_;
-  BandSystem base_;  // constant Hessian part of a sub-step (inertia + damping)
+  BandSystem base_;  // constant Hessian part of a sub-step (inertia)
   std::vector<double> dq_;
   // Trial and start-of-sub-step copies.
   std::vector<Vec3> x_trial_, x_n_, x_tilde_, x_before_;
@@ -103,14 +104,9 @@ class RodStepper {
   std::vector<double> ref_twist_n_;
   std::vector<double> lambda_n_;  // lagged contact normal force per node
   std::vector<Vec3> normal_n_;    // lagged contact normal per node
-  // Damping residual Jacobians at the start of the sub-step.
-  struct DampingTerm {
-    int rows = 0, k = 0;
-    int dofs[BandSystem::kMaxResidualDofs];
-    double jacobian[BandSystem::kMaxResidualRows * BandSystem::kMaxResidualDofs];
-  };
-  std::vector<DampingTerm> damping_;
-  int num_damping_ = 0;
+  // The elastic residuals r(q_n) at the start of the sub-step, in ElasticResiduals' order.
+  std::vector<double> damping_start_;
+  int num_damping_rows_ = 0;
   double damping_weight_ = 0;
   int last_iterations_ = 0;
   bool last_converged_ = false;

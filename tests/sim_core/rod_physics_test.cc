@@ -82,8 +82,8 @@ TEST(RodPhysics, BaseRotationReachesTheTipOneToOneWithoutFriction) {
     for (int k = 0; k < steps; ++k) sim.Step(Action{rate, 0});
     const double rest_angle = target - steps * rate * kControlPeriodS;
     sim.Step(Action{rest_angle / kControlPeriodS, 0});
-    // Let the twist settle: with BeamAdapter's Rayleigh 0.2 K the tip follows over ~3 s.
-    for (int k = 0; k < 40; ++k) sim.Step(Action{0, 0});
+    // Let the twist settle (Rayleigh 0.2 K: time constant 0.2 s).
+    for (int k = 0; k < 10; ++k) sim.Step(Action{0, 0});
     const Vec3 axis = -sim.vessel().insertion().direction;  // rotation is about t = -dir
     const double turned = SignedAngle(start, TipLateral(sim), axis);
     EXPECT_NEAR(sim.state().base_angle_rad, target, 1e-9);
@@ -228,6 +228,27 @@ TEST(RodPhysics, OutOfRangeAndNonFiniteCommandsAreClampedAndCounted) {
   for (int k = 0; k < 30; ++k) sim.Step(Action{0, -10});
   EXPECT_NEAR(sim.state().inserted_mm, sim.min_inserted_mm(), 1e-9);
   EXPECT_GT(sim.state().inserted_mm, 0);
+}
+
+// A rigid turn is not a deformation: the stiffness damping (Rayleigh beta K) damps strain rates,
+// so in free space the angled tip turns with the base within the same control step. Damping
+// the strains linearised at the start of a sub-step instead resisted finite rotations through
+// the near-inextensible EA: this test then measured the tip at 0.28 rad after 3.35 rad of base
+// rotation, catching up only seconds later.
+TEST(RodPhysics, TheAngledTipTurnsWithTheBaseWithoutLagInFreeSpace) {
+  auto config = testing::DefaultSimConfig();
+  const VesselTree space(testing::StraightTube(100));
+  Simulator sim(config, space, kControlPeriodS);
+  sim.parameters().contact = false;
+  sim.SetInsertion(80, 0);
+  const Vec3 start = TipLateral(sim);
+  const Vec3 axis = -sim.vessel().insertion().direction;
+  for (int k = 0; k < 4; ++k) {
+    sim.Step(Action{6.28, 0});
+    const double turned = SignedAngle(start, TipLateral(sim), axis);
+    const double base = std::remainder(sim.state().base_angle_rad, 2 * kPi);
+    EXPECT_NEAR(std::remainder(turned - base, 2 * kPi), 0.0, 3.0 * kPi / 180) << "step " << k;
+  }
 }
 
 }  // namespace
