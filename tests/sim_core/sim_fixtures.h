@@ -85,7 +85,7 @@ inline VesselSpec BentTube(double bend_rad, double bend_radius_mm = 20, double r
 inline gw::config::SimConfig DefaultSimConfig() {
   gw::config::SimConfig c;
   *c.mutable_wire() = WirePreset("radifocus_m");
-  c.mutable_stepper()->set_substeps_per_control_step(2);
+  c.mutable_stepper()->set_substeps_per_control_step(3);
   c.mutable_stepper()->set_max_newton_iterations(8);
   c.mutable_stepper()->set_newton_tolerance(1e-3);
   c.mutable_stepper()->set_rayleigh_mass_damping(0.1);
