@@ -80,16 +80,6 @@ void BandSystem::AddResidual(int rows, int k, const int* dofs, const double* J,
   }
 }
 
-void BandSystem::AddResidualGradient(int rows, int k, const int* dofs, const double* J,
-                                     const double* r) {
-  for (int a = 0; a < rows; ++a) energy_ += 0.5 * r[a] * r[a];
-  for (int c = 0; c < k; ++c) {
-    double g = 0;
-    for (int a = 0; a < rows; ++a) g += J[a * k + c] * r[a];
-    gradient_[dofs[c]] += g;
-  }
-}
-
 void BandSystem::AddDiagonal(int d, double h, double g, double energy) {
   energy_ += energy;
   gradient_[d] += g;

@@ -30,9 +30,6 @@ class BandSystem {
   // Adds 1/2 |r|^2 with r in R^rows, J (rows x k, row-major) over the DOF indices `dofs`.
   void AddResidual(int rows, int k, const int* dofs, const double* jacobian,
                    const double* residual);
-  // Same, energy and gradient only: for terms whose Hessian is already in the system.
-  void AddResidualGradient(int rows, int k, const int* dofs, const double* jacobian,
-                           const double* residual);
   // Adds energy only (line search): 1/2 |r|^2.
   void AddEnergy(double half_squared_norm) { energy_ += half_squared_norm; }
   // Adds a diagonal Hessian entry h and gradient g at DOF d (inertia-like terms).

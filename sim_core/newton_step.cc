@@ -68,8 +68,8 @@ void RodStepper::ElasticResiduals(int n, const std::vector<Vec3>& x,
   // Bending (both sides) and twist of a vertex as one 5-row residual over 11 DOFs:
   // x_{i-1}, x_i, x_{i+1}, theta_{i-1}, theta_i. Bending is written in material
   // coordinates, r = wb ((kb.m2, -kb.m1) - (k1, k2)) per adjacent edge (rows 0-1, 2-3), as in
-  // Bergou et al. 2008: invariant under rigid motions, so the stiffness damping built from
-  // these Jacobians does not resist turning a strained wire as a whole. Row 4 is twist.
+  // Bergou et al. 2008: invariant under rigid motions, so the stiffness damping on these
+  // residuals does not resist turning a strained wire as a whole. Row 4 is twist.
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 a = x[i] - x[i - 1], b = x[i + 1] - x[i];
     const double la = a.norm(), lb_edge = b.norm();

@@ -1,6 +1,7 @@
 // The simulator against closed forms and plain physical facts (issue: sim_core tests).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -251,5 +252,35 @@ TEST(RodPhysics, TheAngledTipTurnsWithTheBaseWithoutLagInFreeSpace) {
   }
 }
 
+
+// The liver's side branches (2-6 mm wide, 40-70 deg off a parent about 9 mm wide where they
+// leave it) must be enterable, or their targets are unreachable whatever the policy learns.
+// With the tip turned towards the branch at its ostium, pushing takes it deep inside, even the
+// narrowest (2 mm). Measured: 55 and 70 deg branches of 2-6 mm to their 40 mm ends; at 40 deg
+// the tip gets 12-17 mm in, then the straight shaft draws it back into the trunk.
+TEST(RodPhysics, TheTurnedTipEntersASteepNarrowSideBranch) {
+  for (double angle_deg : {55.0, 70.0}) {
+    const VesselTree tree(testing::SideBranch(angle_deg, 4.5, 1.0));
+    const BranchSpec& side = tree.branches()[1];
+    const Vec3 side_axis = (side.points_mm[1] - side.points_mm[0]).normalized();
+    Simulator sim(testing::DefaultSimConfig(), tree, kControlPeriodS);
+    while (sim.output().tip_mm.z() < -25) sim.Step(Action{0, 10});
+    const Vec3 want(1, 0, 0);  // the side branch leaves towards +x
+    const Vec3 axis = -tree.insertion().direction;
+    for (int k = 0; k < 12; ++k) {
+      const double needed = SignedAngle(TipLateral(sim), want, axis);
+      sim.Step(Action{std::clamp(0.7 * needed / kControlPeriodS, -6.28, 6.28), 0});
+    }
+    ASSERT_GT(TipLateral(sim).dot(want), 0.95) << angle_deg << " deg";
+    while (sim.output().tip_mm.z() < 0) sim.Step(Action{0, 5});  // tip at the ostium
+    double deepest_mm = 0;
+    for (int k = 0; k < 60; ++k) {
+      const auto& out = sim.Step(Action{0, 5});
+      if (out.tip_branch != 1) continue;
+      deepest_mm = std::max(deepest_mm, (out.tip_mm - side.points_mm[0]).dot(side_axis));
+    }
+    EXPECT_GT(deepest_mm, 20.0) << angle_deg << " deg";
+  }
+}
 }  // namespace
 }  // namespace gw::sim

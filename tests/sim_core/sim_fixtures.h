@@ -55,6 +55,34 @@ inline VesselSpec YBifurcation(double angle_deg = 40, double trunk_radius = 4,
   return spec;
 }
 
+// A straight trunk along z with one side branch leaving at z = 0 towards +x, angle_deg off the
+// trunk's axis, starting 0.4 trunk radii off the axis as the liver's side branches do
+// (porcine_liver.cc); 40 mm long. Insertion 75 mm below the ostium.
+inline VesselSpec SideBranch(double angle_deg, double trunk_radius, double side_radius) {
+  VesselSpec spec;
+  spec.name = "side_branch";
+  BranchSpec trunk;
+  trunk.name = "trunk";
+  for (double z = -80; z <= 80 + 1e-9; z += 2.0) {
+    trunk.points_mm.emplace_back(0, 0, z);
+    trunk.radii_mm.push_back(trunk_radius);
+  }
+  spec.branches.push_back(trunk);
+  const double a = angle_deg * 3.14159265358979323846 / 180.0;
+  BranchSpec side;
+  side.name = "side";
+  side.parent = "trunk";
+  const Vec3 direction(std::sin(a), 0, std::cos(a));
+  const Vec3 start(0.4 * trunk_radius, 0, 0);
+  for (double s = 0; s <= 40 + 1e-9; s += 2.0) {
+    side.points_mm.push_back(start + s * direction);
+    side.radii_mm.push_back(side_radius);
+  }
+  spec.branches.push_back(side);
+  spec.insertion = {"trunk", Vec3(0, 0, -75), Vec3::UnitZ()};
+  return spec;
+}
+
 // A tube of radius r: 40 mm straight along +z, then a circular bend of angle `bend_rad` and
 // centreline radius bend_radius_mm within the x-z plane, then 80 mm straight on.
 inline VesselSpec BentTube(double bend_rad, double bend_radius_mm = 20, double radius_mm = 2) {
