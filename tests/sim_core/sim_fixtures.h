@@ -11,6 +11,20 @@
 
 namespace gw::sim::testing {
 
+// A straight branch of constant radius: points every 2 mm from `start` along `direction`.
+inline BranchSpec StraightBranch(const std::string& name, const std::string& parent,
+                                 const Vec3& start, const Vec3& direction, double length_mm,
+                                 double radius_mm) {
+  BranchSpec b;
+  b.name = name;
+  b.parent = parent;
+  for (double s = 0; s <= length_mm + 1e-9; s += 2.0) {
+    b.points_mm.push_back(start + s * direction);
+    b.radii_mm.push_back(radius_mm);
+  }
+  return b;
+}
+
 // A straight tube along +z from z = -50 to z = length - 50, radius r; insertion at z = -40.
 inline VesselSpec StraightTube(double radius_mm, double length_mm = 300) {
   VesselSpec spec;
@@ -31,25 +45,13 @@ inline VesselSpec YBifurcation(double angle_deg = 40, double trunk_radius = 4,
                                double child_radius = 2.5) {
   VesselSpec spec;
   spec.name = "y_bifurcation";
-  BranchSpec trunk;
-  trunk.name = "trunk";
-  for (double z = -60; z <= 0 + 1e-9; z += 2.0) {
-    trunk.points_mm.emplace_back(0, 0, z);
-    trunk.radii_mm.push_back(trunk_radius);
-  }
-  spec.branches.push_back(trunk);
+  spec.branches.push_back(
+      StraightBranch("trunk", "", Vec3(0, 0, -60), Vec3::UnitZ(), 60, trunk_radius));
   const double a = angle_deg * 3.14159265358979323846 / 180.0;
   for (int side = 0; side < 2; ++side) {
-    BranchSpec c;
-    c.name = side == 0 ? "left" : "right";
-    c.parent = "trunk";
     const Vec3 dir((side == 0 ? -1 : 1) * std::sin(a), 0, std::cos(a));
-    const Vec3 start(0, 0, -2);
-    for (double s = 0; s <= 80 + 1e-9; s += 2.0) {
-      c.points_mm.push_back(start + s * dir);
-      c.radii_mm.push_back(child_radius);
-    }
-    spec.branches.push_back(c);
+    spec.branches.push_back(StraightBranch(side == 0 ? "left" : "right", "trunk",
+                                           Vec3(0, 0, -2), dir, 80, child_radius));
   }
   spec.insertion = {"trunk", Vec3(0, 0, -55), Vec3::UnitZ()};
   return spec;
@@ -61,24 +63,11 @@ inline VesselSpec YBifurcation(double angle_deg = 40, double trunk_radius = 4,
 inline VesselSpec SideBranch(double angle_deg, double trunk_radius, double side_radius) {
   VesselSpec spec;
   spec.name = "side_branch";
-  BranchSpec trunk;
-  trunk.name = "trunk";
-  for (double z = -80; z <= 80 + 1e-9; z += 2.0) {
-    trunk.points_mm.emplace_back(0, 0, z);
-    trunk.radii_mm.push_back(trunk_radius);
-  }
-  spec.branches.push_back(trunk);
+  spec.branches.push_back(
+      StraightBranch("trunk", "", Vec3(0, 0, -80), Vec3::UnitZ(), 160, trunk_radius));
   const double a = angle_deg * 3.14159265358979323846 / 180.0;
-  BranchSpec side;
-  side.name = "side";
-  side.parent = "trunk";
-  const Vec3 direction(std::sin(a), 0, std::cos(a));
-  const Vec3 start(0.4 * trunk_radius, 0, 0);
-  for (double s = 0; s <= 40 + 1e-9; s += 2.0) {
-    side.points_mm.push_back(start + s * direction);
-    side.radii_mm.push_back(side_radius);
-  }
-  spec.branches.push_back(side);
+  spec.branches.push_back(StraightBranch("side", "trunk", Vec3(0.4 * trunk_radius, 0, 0),
+                                         Vec3(std::sin(a), 0, std::cos(a)), 40, side_radius));
   spec.insertion = {"trunk", Vec3(0, 0, -75), Vec3::UnitZ()};
   return spec;
 }
