@@ -2,21 +2,23 @@
 //
 //   gw-sim run --vessel porcine_liver_v1|FILE.json --wire radifocus_m|steve_parity|FILE.pbtxt
 //              --actions FILE.csv|random|wiggle --steps N --seed S --out DIR [--video]
+//   gw-sim sweep --vessel ... --wire ... [--angle-step-deg 15] [--push-mm 60] --out DIR
 //   gw-sim export-vessel --vessel porcine_liver_v1 --out FILE.json
 //
 // `run` writes DIR/steps.csv (one row per control step), DIR/wire.png (the vessel tree with
 // the final wire and the tip's path, frontal and lateral) and with --video DIR/fluoro.avi
 // (synthetic fluoroscopy, 7.5 frames/s). Action CSV: header rotation_rad_s,translation_mm_s,
-// one row per control step. Exit codes: 0 done, 1 simulation or file error, 2 usage error.
+// one row per control step. `sweep` turns the base at the insertion to each angle in turn and
+// pushes straight on (DIR/sweep.csv, DIR/sweep.png): which base angle leads into which branch,
+// and how far a plain push gets. Exit codes: 0 done, 1 simulation or file error, 2 usage error.
 #include <spdlog/spdlog.h>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <random>
 #include <sstream>
 
@@ -78,7 +80,8 @@ gw::config::WireConfig ReadWire(const std::string& name_or_path) {
     return gw::sim::WirePreset(name_or_path);
   }
   if (!std::filesystem::is_regular_file(name_or_path)) {
-    throw FileError("--wire '" + name_or_path + "' is neither a built-in wire (radifocus_m, "
+    throw FileError("--wire '" + name_or_path +
+                    "' is neither a built-in wire (radifocus_m, "
                     "steve_parity) nor a readable WireConfig text file");
   }
   gw::config::WireConfig wire;
@@ -86,21 +89,36 @@ gw::config::WireConfig ReadWire(const std::string& name_or_path) {
   return wire;
 }
 
-int Run(const gw::deploy::CommandLine& cli) {
+// What the commands simulate: the actor config's task and sim blocks, with --wire.
+struct Setup {
   gw::config::ActorWorkerConfig actor;
-  gw::config::LoadConfigFile(cli.Get("config"), &actor);
-  gw::config::SimConfig sim_config = actor.sim();
-  *sim_config.mutable_wire() = ReadWire(cli.Get("wire"));
-  gw::config::ConfigChecker checker(cli.Get("config"), sim_config, nullptr);
-  gw::config::CheckBounds(sim_config, checker);
-  gw::sim::CheckSimConfig(sim_config, "sim.", checker);
-  if (!checker.problems().empty()) throw gw::config::ConfigError(checker.problems());
+  gw::config::SimConfig sim;
+  double period_s = 0;
+  gw::sim::ActionLimits limits;
+};
 
+Setup ReadSetup(const gw::deploy::CommandLine& cli) {
+  Setup setup;
+  gw::config::LoadConfigFile(cli.Get("config"), &setup.actor);
+  setup.sim = setup.actor.sim();
+  *setup.sim.mutable_wire() = ReadWire(cli.Get("wire"));
+  gw::config::ConfigChecker checker(cli.Get("config"), setup.sim, nullptr);
+  gw::config::CheckBounds(setup.sim, checker);
+  gw::sim::CheckSimConfig(setup.sim, "sim.", checker);
+  if (!checker.problems().empty()) throw gw::config::ConfigError(checker.problems());
+  setup.period_s = 1.0 / setup.actor.task().control_frequency_hz();
+  setup.limits = {setup.actor.task().max_rotation_speed_rad_s(),
+                  setup.actor.task().max_translation_speed_mm_s()};
+  return setup;
+}
+
+int Run(const gw::deploy::CommandLine& cli) {
+  const Setup setup = ReadSetup(cli);
+  const gw::config::ActorWorkerConfig& actor = setup.actor;
+  const gw::config::SimConfig& sim_config = setup.sim;
+  const gw::sim::ActionLimits& limits = setup.limits;
   const gw::sim::VesselTree vessel = gw::sim::LoadVessel(cli.Get("vessel"));
-  const double period_s = 1.0 / actor.task().control_frequency_hz();
-  gw::sim::ActionLimits limits{actor.task().max_rotation_speed_rad_s(),
-                               actor.task().max_translation_speed_mm_s()};
-  gw::sim::Simulator sim(sim_config, vessel, period_s, limits);
+  gw::sim::Simulator sim(sim_config, vessel, setup.period_s, limits);
 
   const std::string source = cli.Get("actions");
   std::vector<Action> script;
@@ -174,14 +192,14 @@ int Run(const gw::deploy::CommandLine& cli) {
     }
   }
   if (sim.clamped_actions() > 0) {
-    spdlog::warn("{} of {} actions were outside the limits (rotation +-{} rad/s, translation "
-                 "+-{} mm/s) or not finite, and were clamped", sim.clamped_actions(), steps,
-                 limits.max_rotation_rad_s, limits.max_translation_mm_s);
+    spdlog::warn(
+        "{} of {} actions were outside the limits (rotation +-{} rad/s, translation "
+        "+-{} mm/s) or not finite, and were clamped",
+        sim.clamped_actions(), steps, limits.max_rotation_rad_s, limits.max_translation_mm_s);
   }
-  const cv::Mat picture =
-      gw::sim::DrawScene(vessel, sim.output().shape_mm, tip_path,
-                         vessel.name() + ", " + sim_config.wire().name() + ", step " +
-                             std::to_string(sim.output().step));
+  const cv::Mat picture = gw::sim::DrawScene(vessel, sim.output().shape_mm, tip_path,
+                                             vessel.name() + ", " + sim_config.wire().name() +
+                                                 ", step " + std::to_string(sim.output().step));
   if (!cv::imwrite((out / "wire.png").string(), picture)) {
     throw FileError((out / "wire.png").string() + ": cannot write");
   }
@@ -189,11 +207,87 @@ int Run(const gw::deploy::CommandLine& cli) {
   return status;
 }
 
+// Arc length along its branch's centreline of the point of `segment` closest to p.
+double DepthAlongBranch(const gw::sim::VesselTree& vessel, int segment, const Eigen::Vector3d& p) {
+  const gw::sim::Segment& seg = vessel.segments()[segment];
+  const auto& points = vessel.branches()[seg.branch].points_mm;
+  double depth = 0;
+  for (int k = 0; k < seg.index; ++k) depth += (points[k + 1] - points[k]).norm();
+  const Eigen::Vector3d ab = seg.b_mm - seg.a_mm;
+  return depth + ab.norm() * std::clamp((p - seg.a_mm).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+}
+
+// sweep: the simplest manoeuvre, repeated for every base angle: turn the wire at the insertion
+// to the angle, then push straight on. Shows which base angle leads into which branch and how
+// far a plain push gets there (DIR/sweep.csv, DIR/sweep.png with the final wires).
+int Sweep(const gw::deploy::CommandLine& cli) {
+  const Setup setup = ReadSetup(cli);
+  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(cli.Get("vessel"));
+  const int step_deg = static_cast<int>(cli.GetInt("angle-step-deg", 1, 180));
+  const double push_mm = static_cast<double>(cli.GetInt("push-mm", 1, 400));
+  const double speed = 0.5 * setup.limits.max_translation_mm_s;
+  const int push_steps = static_cast<int>(std::ceil(push_mm / (speed * setup.period_s)));
+  const std::filesystem::path out = cli.Get("out");
+  std::filesystem::create_directories(out);
+  std::ofstream csv(out / "sweep.csv");
+  if (!csv) throw FileError((out / "sweep.csv").string() + ": cannot write");
+  csv << "base_angle_deg,first_branch_entered,final_branch,final_depth_mm,tip_x_mm,tip_y_mm,"
+         "tip_z_mm,max_contact_force_n,entangled_steps\n";
+  std::printf("push %.0f mm at %.1f mm/s after turning the base at the insertion\n", push_mm,
+              speed);
+  std::printf("%10s  %-30s %-30s %9s %9s\n", "base angle", "first branch entered", "tip ends in",
+              "depth", "max force");
+  const int root = vessel.BranchIndex(vessel.insertion().branch);
+  std::vector<gw::sim::ScenePath> paths;
+  for (int deg = 0; deg < 360; deg += step_deg) {
+    gw::sim::Simulator sim(setup.sim, vessel, setup.period_s, setup.limits);
+    const double angle = deg * 3.14159265358979323846 / 180.0;
+    try {
+      while (sim.state().base_angle_rad < angle - 1e-9) {
+        const double rate = (angle - sim.state().base_angle_rad) / setup.period_s;
+        sim.Step(Action{std::min(rate, setup.limits.max_rotation_rad_s), 0});
+      }
+      int first = -1, entangled = 0;
+      double max_force = 0;
+      std::vector<Eigen::Vector3d> tip_path;
+      for (int k = 0; k < push_steps; ++k) {
+        const auto& o = sim.Step(Action{0, speed});
+        if (first < 0 && o.tip_branch != root) first = o.tip_branch;
+        max_force = std::max(max_force, o.max_contact_force_n);
+        entangled += o.signals.entangled;
+        tip_path.push_back(o.tip_mm);
+      }
+      const auto& o = sim.output();
+      const double depth = DepthAlongBranch(vessel, sim.state().segment[0], o.tip_mm);
+      const std::string first_name = first < 0 ? "-" : vessel.branches()[first].name;
+      const std::string& final_name = vessel.branches()[o.tip_branch].name;
+      csv << deg << ',' << first_name << ',' << final_name << ',' << depth << ',' << o.tip_mm.x()
+          << ',' << o.tip_mm.y() << ',' << o.tip_mm.z() << ',' << max_force << ',' << entangled
+          << '\n';
+      std::printf("%6d deg  %-30s %-30s %6.1f mm %7.2f N\n", deg, first_name.c_str(),
+                  final_name.c_str(), depth, max_force);
+      paths.push_back({tip_path, cv::Scalar(200, 120, 30), 1});
+    } catch (const gw::sim::SimulationError& e) {
+      spdlog::error("base angle {} deg: {}", deg, e.what());
+      csv << deg << ",simulation error,,,,,,,\n";
+    }
+  }
+  const cv::Mat picture = gw::sim::DrawScene(vessel, {}, paths, {},
+                                             vessel.name() + ", " + setup.sim.wire().name() +
+                                                 ": tip paths, turn then push, every " +
+                                                 std::to_string(step_deg) + " deg");
+  if (!cv::imwrite((out / "sweep.png").string(), picture)) {
+    throw FileError((out / "sweep.png").string() + ": cannot write");
+  }
+  spdlog::info("wrote {}", out.string());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
-  cli.AllowPositional("run | export-vessel");
+  cli.AllowPositional("run | sweep | export-vessel");
   cli.AddFlag("vessel", "NAME|FILE", "porcine_liver_v1 or a centreline JSON file",
               "porcine_liver_v1");
   cli.AddFlag("wire", "NAME|FILE", "radifocus_m, steve_parity or a WireConfig text file",
@@ -201,7 +295,10 @@ int main(int argc, char** argv) {
   cli.AddFlag("actions", "FILE|random|wiggle", "action CSV or a built-in policy", "random");
   cli.AddFlag("steps", "N", "control steps (default: all rows of an action CSV)", "300");
   cli.AddFlag("seed", "S", "seed of the random policy", "1");
-  cli.AddFlag("out", "DIR|FILE", "output folder (run) or JSON file (export-vessel)", "gw-sim-out");
+  cli.AddFlag("out", "DIR|FILE", "output folder (run, sweep) or JSON file (export-vessel)",
+              "gw-sim-out");
+  cli.AddFlag("angle-step-deg", "DEG", "sweep: base angles every DEG degrees", "15");
+  cli.AddFlag("push-mm", "MM", "sweep: how far to push after turning", "60");
   cli.AddSwitch("video", "also write a synthetic fluoroscopy video, DIR/fluoro.avi");
   cli.AddFlag("config", "FILE", "actor config whose task and sim blocks are used",
               gw::deploy::DefaultConfigPath("actor_worker"));
@@ -212,14 +309,15 @@ int main(int argc, char** argv) {
       return 0;
     }
     gw::deploy::InitLogging("gw-sim", -1, cli.Get("log-level"));
-    if (cli.positional().size() != 1) throw UsageError("expected 'run' or 'export-vessel'");
+    if (cli.positional().size() != 1)
+      throw UsageError("expected 'run', 'sweep' or 'export-vessel'");
     const std::string command = cli.positional()[0];
     if (command == "run") return Run(cli);
+    if (command == "sweep") return Sweep(cli);
     if (command == "export-vessel") {
       const std::string name = cli.Get("vessel");
-      const gw::sim::VesselSpec spec = name == "porcine_liver_v1"
-                                           ? gw::sim::PorcineLiverV1()
-                                           : gw::sim::LoadVesselFile(name);
+      const gw::sim::VesselSpec spec =
+          name == "porcine_liver_v1" ? gw::sim::PorcineLiverV1() : gw::sim::LoadVesselFile(name);
       std::ofstream(cli.Get("out")) << gw::sim::VesselToJson(spec);
       return 0;
     }

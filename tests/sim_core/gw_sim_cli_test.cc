@@ -2,11 +2,12 @@
 // an error naming the file and line.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "tests/support/child_process.h"
 
@@ -48,6 +49,37 @@ TEST(GwSimCli, RunsAnActionScriptAndWritesStepsAndPicture) {
   std::filesystem::remove_all(dir);
 }
 
+// The liver's veins leave the IVC at azimuths 10 (sinistra), 80 (intermedia) and 180 deg
+// (dextra). The base turns about the axis pointing back to the base, so a base angle a points
+// the tip at azimuth -a: the tip turned to each vein leads into it, and turned to 270 deg
+// (base 90), where no vein leaves, it stays in the IVC.
+TEST(GwSimCli, SweepTurnsThenPushesAndNamesTheBranchEachAngleLeadsInto) {
+  const std::string dir = t::MakeTempDir("gw_sim_cli");
+  t::ChildProcess run({GwSim(), "sweep", "--angle-step-deg", "90", "--push-mm", "30", "--out",
+                       dir + "/out", "--log-level", "warn"},
+                      dir + "/log.txt");
+  ASSERT_EQ(run.WaitExit(120s), 0) << run.Output();
+  std::ifstream csv(dir + "/out/sweep.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("base_angle_deg,first_branch_entered,final_branch,final_depth_mm,", 0), 0u)
+      << line;
+  std::vector<std::string> rows;
+  while (std::getline(csv, line))
+    rows.push_back(line.substr(0, line.find(',', line.find(',') + 1)));
+  EXPECT_EQ(rows,
+            (std::vector<std::string>{"0,vena_hepatica_sinistra", "90,-",
+                                      "180,vena_hepatica_dextra", "270,vena_hepatica_intermedia"}));
+  EXPECT_FALSE(cv::imread(dir + "/out/sweep.png").empty());
+  t::ChildProcess bad({GwSim(), "sweep", "--angle-step-deg", "0", "--out", dir + "/out"},
+                      dir + "/log2.txt");
+  EXPECT_EQ(bad.WaitExit(60s), 2);
+  EXPECT_NE(bad.Output().find("--angle-step-deg expects an integer in 1..180, got '0'"),
+            std::string::npos)
+      << bad.Output();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(GwSimCli, BadActionFileNamesTheLine) {
   const std::string dir = t::MakeTempDir("gw_sim_cli");
   std::ofstream(dir + "/actions.csv") << "rotation_rad_s,translation_mm_s\n0.5,1\n1.0;2\n";
@@ -59,9 +91,8 @@ TEST(GwSimCli, BadActionFileNamesTheLine) {
             std::string::npos)
       << run.Output();
   std::ofstream(dir + "/header.csv") << "rot,trans\n0,1\n";
-  t::ChildProcess bad_header({GwSim(), "run", "--actions", dir + "/header.csv", "--out",
-                              dir + "/out"},
-                             dir + "/log2.txt");
+  t::ChildProcess bad_header(
+      {GwSim(), "run", "--actions", dir + "/header.csv", "--out", dir + "/out"}, dir + "/log2.txt");
   EXPECT_EQ(bad_header.WaitExit(60s), 1);
   EXPECT_NE(bad_header.Output().find("header.csv:1: the header must be"), std::string::npos);
   t::ChildProcess unknown({GwSim(), "run", "--wire", "no_such_wire", "--out", dir + "/out"},
