@@ -174,10 +174,10 @@ double RodStepper::ElasticGradient(const RodState& state, std::vector<double>* g
 }
 
 void RodStepper::RecordDampingReference(const RodState& state) {
-  num_damping_rows_ = 0;
+  int row = 0;
   ElasticResiduals(state.num_active, x_n_, theta_n_, state.d1, state.ref_twist_rad, false,
                    [&](int rows, int, const int*, const double*, const double* r) {
-                     for (int a = 0; a < rows; ++a) damping_start_[num_damping_rows_++] = r[a];
+                     for (int a = 0; a < rows; ++a) damping_start_[row++] = r[a];
                    });
 }
 

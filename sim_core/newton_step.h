@@ -8,11 +8,12 @@
 // one whose gradient gave the direction. r is the vector of elastic residuals (strains scaled so
 // that E_elastic = 1/2 |r|^2), so to first order the damping is Rayleigh's C = alpha M + beta K
 // as BeamAdapter applies it (defaults 0.1 M + 0.2 K), and like BeamAdapter's corotational beams
-// it damps strain rates only: a rigid motion or turn of the wire is not damped. Contact: penalty 1/2 k g^2 on the signed gap g = lumen margin - contact radius (<
-// 0 when the wire presses into the wall), each node tested only against its tracked vessel segment
-// and the segments within two hops of it (VesselTree::QueryNear). Friction: smoothed Coulomb with
-// the normal force and the tangent plane lagged from the start of the sub-step (IPC, Li et al.
-// 2020), mu = 0.1. All buffers are sized at construction; Substep() does not allocate.
+// it damps strain rates only: a rigid motion or turn of the wire is not damped. Contact: penalty
+// 1/2 k g^2 on the signed gap g = lumen margin - contact radius (< 0 when the wire presses into the
+// wall), each node tested only against its tracked vessel segment and the segments within two hops
+// of it (VesselTree::QueryNear). Friction: smoothed Coulomb with the normal force and the tangent
+// plane lagged from the start of the sub-step (IPC, Li et al. 2020), mu = 0.1. All buffers are
+// sized at construction; Substep() does not allocate.
 #pragma once
 
 #include <vector>
@@ -106,7 +107,6 @@ class RodStepper {
   std::vector<Vec3> normal_n_;    // lagged contact normal per node
   // The elastic residuals r(q_n) at the start of the sub-step, in ElasticResiduals' order.
   std::vector<double> damping_start_;
-  int num_damping_rows_ = 0;
   double damping_weight_ = 0;
   int last_iterations_ = 0;
   bool last_converged_ = false;

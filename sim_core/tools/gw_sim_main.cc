@@ -89,6 +89,22 @@ gw::config::WireConfig ReadWire(const std::string& name_or_path) {
   return wire;
 }
 
+// An output file of a command, opened for writing; a folder or file that cannot be written is
+// an error naming it.
+std::ofstream CreateOutput(const std::filesystem::path& dir, const std::string& name) {
+  std::filesystem::create_directories(dir);
+  std::ofstream file(dir / name);
+  if (!file) throw FileError((dir / name).string() + ": cannot write");
+  return file;
+}
+
+void WritePicture(const std::filesystem::path& dir, const std::string& name,
+                  const cv::Mat& picture) {
+  if (!cv::imwrite((dir / name).string(), picture)) {
+    throw FileError((dir / name).string() + ": cannot write");
+  }
+}
+
 // What the commands simulate: the actor config's task and sim blocks, with --wire.
 struct Setup {
   gw::config::ActorWorkerConfig actor;
@@ -144,9 +160,7 @@ int Run(const gw::deploy::CommandLine& cli) {
   };
 
   const std::filesystem::path out = cli.Get("out");
-  std::filesystem::create_directories(out);
-  std::ofstream csv(out / "steps.csv");
-  if (!csv) throw FileError((out / "steps.csv").string() + ": cannot write");
+  std::ofstream csv = CreateOutput(out, "steps.csv");
   csv << "step,t_s,inserted_mm,rotation_rad,tip_x_mm,tip_y_mm,tip_z_mm,tip_branch,"
          "max_contact_n,entangled\n";
   cv::VideoWriter video;
@@ -200,9 +214,7 @@ int Run(const gw::deploy::CommandLine& cli) {
   const cv::Mat picture = gw::sim::DrawScene(vessel, sim.output().shape_mm, tip_path,
                                              vessel.name() + ", " + sim_config.wire().name() +
                                                  ", step " + std::to_string(sim.output().step));
-  if (!cv::imwrite((out / "wire.png").string(), picture)) {
-    throw FileError((out / "wire.png").string() + ": cannot write");
-  }
+  WritePicture(out, "wire.png", picture);
   spdlog::info("wrote {}", out.string());
   return status;
 }
@@ -228,9 +240,7 @@ int Sweep(const gw::deploy::CommandLine& cli) {
   const double speed = 0.5 * setup.limits.max_translation_mm_s;
   const int push_steps = static_cast<int>(std::ceil(push_mm / (speed * setup.period_s)));
   const std::filesystem::path out = cli.Get("out");
-  std::filesystem::create_directories(out);
-  std::ofstream csv(out / "sweep.csv");
-  if (!csv) throw FileError((out / "sweep.csv").string() + ": cannot write");
+  std::ofstream csv = CreateOutput(out, "sweep.csv");
   csv << "base_angle_deg,first_branch_entered,final_branch,final_depth_mm,tip_x_mm,tip_y_mm,"
          "tip_z_mm,max_contact_force_n,entangled_steps\n";
   std::printf("push %.0f mm at %.1f mm/s after turning the base at the insertion\n", push_mm,
@@ -276,9 +286,7 @@ int Sweep(const gw::deploy::CommandLine& cli) {
                                              vessel.name() + ", " + setup.sim.wire().name() +
                                                  ": tip paths, turn then push, every " +
                                                  std::to_string(step_deg) + " deg");
-  if (!cv::imwrite((out / "sweep.png").string(), picture)) {
-    throw FileError((out / "sweep.png").string() + ": cannot write");
-  }
+  WritePicture(out, "sweep.png", picture);
   spdlog::info("wrote {}", out.string());
   return 0;
 }
