@@ -17,6 +17,7 @@ add_library(sim_core STATIC
   sim_config.cc
   simulator.cc
   tracking.cc
+  turn_then_push.cc
   vessel_file.cc
   vessel_tree.cc
   wire_model.cc)

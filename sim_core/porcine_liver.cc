@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace gw::sim {
@@ -54,6 +55,44 @@ BranchSpec GrowVessel(const std::string& name, const std::string& parent, bool n
   return b;
 }
 
+// How far `p` lies inside the lumen of `branch` (radius minus distance to its axis; < 0 outside),
+// the same measure VesselTree::QuerySegment takes per segment.
+double MarginInside(const BranchSpec& branch, const Vec3& p) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k + 1 < branch.points_mm.size(); ++k) {
+    const Vec3& a = branch.points_mm[k];
+    const Vec3 ab = branch.points_mm[k + 1] - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double radius = branch.radii_mm[k] + t * (branch.radii_mm[k + 1] - branch.radii_mm[k]);
+    best = std::max(best, radius - (p - (a + t * ab)).norm());
+  }
+  return best;
+}
+
+// Widens the ostium of `branch` where it leaves `parent` (see the header): + flare_mm up to the
+// arc length where its centreline crosses the parent's wall, then + flare_mm (1 - u)^2 with u
+// going 0 -> 1 over flare_length_mm.
+void FlareOstium(const BranchSpec& parent, double flare_mm, double flare_length_mm,
+                 BranchSpec* branch) {
+  if (flare_mm <= 0.0) return;
+  const auto& points = branch->points_mm;
+  double s_mm = 0.0, wall_s_mm = -1.0, previous_margin = MarginInside(parent, points[0]);
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (k > 0) s_mm += (points[k] - points[k - 1]).norm();
+    const double margin = MarginInside(parent, points[k]);
+    if (wall_s_mm < 0.0 && k > 0 && margin <= 0.0 && previous_margin > 0.0) {
+      const double segment_mm = (points[k] - points[k - 1]).norm();
+      wall_s_mm = s_mm - segment_mm * (-margin) / (previous_margin - margin);
+    }
+    previous_margin = margin;
+    double u = 0.0;
+    if (wall_s_mm >= 0.0) {
+      u = flare_length_mm > 0.0 ? std::min(1.0, (s_mm - wall_s_mm) / flare_length_mm) : 1.0;
+    }
+    branch->radii_mm[k] += flare_mm * (1.0 - u) * (1.0 - u);
+  }
+}
+
 Vec3 Spherical(double azimuth_deg, double elevation_deg) {
   // elevation measured from +z; azimuth around z from +x.
   const double el = Deg(elevation_deg), az = Deg(azimuth_deg);
@@ -82,10 +121,11 @@ VesselSpec MakeLiverSpec(const LiverParameters& P) {
     BranchSpec vein = GrowVessel(v.name, ivc.name, true, start, direction, -Vec3::UnitZ(),
                                  v.curvature_per_mm, v.ostium_radius_mm, v.end_radius_mm,
                                  v.length_mm);
+    // Side branches, spread along the vein past its ostium region, placed on the unflared
+    // vein so that v1 and v2 draw the same layout.
+    const BranchSpec parent = vein;
+    FlareOstium(ivc, P.vein_flare_mm, P.vein_flare_length_mm, &vein);
     spec.branches.push_back(vein);
-
-    // Side branches, spread along the vein past its ostium region.
-    const BranchSpec parent = spec.branches.back();
     const int n = v.side_branches;
     for (int i = 0; i < n; ++i) {
       const double slot = (i + layout(0.2, 0.8)) / n;
@@ -105,9 +145,11 @@ VesselSpec MakeLiverSpec(const LiverParameters& P) {
       const double r0 = std::min(layout(P.side_radius_min_mm, P.side_radius_max_mm),
                                  0.7 * r_parent);
       const double length = layout(P.side_length_min_mm, P.side_length_max_mm);
-      spec.branches.push_back(GrowVessel(std::string(v.name) + "_" + std::to_string(i + 1),
-                                         v.name, true, base + 0.4 * r_parent * radial, direction,
-                                         radial, 0.003, r0, std::max(0.6 * r0, 0.8), length));
+      BranchSpec side = GrowVessel(std::string(v.name) + "_" + std::to_string(i + 1), v.name,
+                                   true, base + 0.4 * r_parent * radial, direction, radial, 0.003,
+                                   r0, std::max(0.6 * r0, 0.8), length);
+      FlareOstium(vein, P.side_flare_mm, P.side_flare_length_mm, &side);
+      spec.branches.push_back(side);
     }
   }
 
@@ -135,6 +177,27 @@ VesselSpec PorcineLiverV1() {
   VesselSpec spec = MakeLiverSpec(LiverParameters{});
   spec.name = "porcine_liver_v1";
   return spec;
+}
+
+LiverParameters LiverV2Parameters() {
+  LiverParameters p;
+  p.vein_flare_mm = 2.0;
+  p.vein_flare_length_mm = 10.0;
+  p.side_flare_mm = 1.0;
+  p.side_flare_length_mm = 6.0;
+  return p;
+}
+
+VesselSpec PorcineLiverV2() {
+  VesselSpec spec = MakeLiverSpec(LiverV2Parameters());
+  spec.name = "porcine_liver_v2";
+  return spec;
+}
+
+std::optional<VesselSpec> BuiltInVessel(const std::string& name) {
+  if (name == "porcine_liver_v1") return PorcineLiverV1();
+  if (name == "porcine_liver_v2") return PorcineLiverV2();
+  return std::nullopt;
 }
 
 LiverParameters SampleLiverParameters(uint64_t seed) {

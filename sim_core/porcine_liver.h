@@ -1,5 +1,5 @@
-// The built-in vessel model "porcine_liver_v1": a procedural porcine liver venous tree, and a
-// seeded generator of its variations (for generalisation work).
+// The built-in vessel models "porcine_liver_v1" and "porcine_liver_v2": a procedural porcine
+// liver venous tree, and a seeded generator of its variations (for generalisation work).
 //
 // Anatomy (DESIGN.md section 4, after Karstensen et al., IJCARS 2022, porcine liver veins):
 // inferior vena cava (IVC) about 16 mm in diameter in the pig, splitting into vena hepatica
@@ -9,9 +9,19 @@
 // insertion point is on the IVC axis 40 mm below the trifurcation, pointing cranially (+z).
 // Frame: x lateral (patient's left > 0), y anterior-posterior (depth, away from the detector),
 // z cranial. Units mm. Deterministic: the same parameters (or seed) give the same tree.
+//
+// v1 joins each vein to its parent as a plain union of tubes, so every ostium has a sharp lip on
+// which an angled tip catches and folds (gw-sim sweep: jams 2-12 mm in at ~3 N with the tip aimed
+// at the vein). Real confluences are funnel-shaped; v2 flares each ostium (the `*_flare_*`
+// fields below): the branch keeps its centreline, and its radius is widened by the full flare
+// while the centreline is still inside the parent's lumen, then by a quadratically vanishing
+// amount over the flare length beyond the parent's wall, so the widening meets the nominal taper
+// without a kink. Targets lie on the centrelines, so v1 and v2 share their target sets.
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string>
 
 #include "sim_core/vessel_tree.h"
 
@@ -43,6 +53,11 @@ struct LiverParameters {
   double side_radius_max_mm = 3.0;   // 6 mm diameter
   double side_length_min_mm = 25.0;
   double side_length_max_mm = 45.0;
+  // Ostium flares (0 = v1's sharp union of tubes).
+  double vein_flare_mm = 0.0;         // hepatic veins leaving the IVC
+  double vein_flare_length_mm = 0.0;  // beyond the IVC wall
+  double side_flare_mm = 0.0;         // side branches leaving a hepatic vein
+  double side_flare_length_mm = 0.0;  // beyond the vein's wall
   bool inferior_traps = true;
   uint64_t layout_seed = 1;  // where side branches sit on their parent
 };
@@ -52,6 +67,12 @@ VesselSpec MakeLiverSpec(const LiverParameters& parameters);
 
 // porcine_liver_v1: the nominal parameters above.
 VesselSpec PorcineLiverV1();
+// porcine_liver_v2: v1 with flared ostia (LiverV2Parameters).
+LiverParameters LiverV2Parameters();
+VesselSpec PorcineLiverV2();
+
+// The built-in model of that name, or nullopt: "porcine_liver_v1", "porcine_liver_v2".
+std::optional<VesselSpec> BuiltInVessel(const std::string& name);
 
 // A variation: every angle +-10 deg, radii and lengths +-15 %, 3-6 side branches per vein,
 // layout from the seed. Seed 0 is not special; the same seed always gives the same tree.

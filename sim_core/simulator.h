@@ -90,6 +90,8 @@ class Simulator {
   const WireModel& wire() const { return wire_; }
   const VesselTree& vessel() const { return vessel_; }
   const CArm& carm() const { return carm_; }
+  double control_period_s() const { return control_period_s_; }
+  const ActionLimits& limits() const { return limits_; }
   StepParameters& parameters() { return params_; }  // tests: contact off, damping
   ExternalForces& external_forces() { return external_; }
   uint64_t clamped_actions() const { return clamped_actions_; }

@@ -162,9 +162,13 @@ std::string VesselToJson(const VesselSpec& spec) {
   return out.str();
 }
 
+VesselSpec LoadVesselSpec(const std::string& name_or_path) {
+  if (std::optional<VesselSpec> built_in = BuiltInVessel(name_or_path)) return *built_in;
+  return LoadVesselFile(name_or_path);
+}
+
 VesselTree LoadVessel(const std::string& name_or_path) {
-  if (name_or_path == "porcine_liver_v1") return VesselTree(PorcineLiverV1());
-  VesselSpec spec = LoadVesselFile(name_or_path);
+  VesselSpec spec = LoadVesselSpec(name_or_path);
   try {
     return VesselTree(std::move(spec));
   } catch (const VesselError& e) {

@@ -1,9 +1,10 @@
 // gw-sim: runs the guidewire simulator from the command line.
 //
-//   gw-sim run --vessel porcine_liver_v1|FILE.json --wire radifocus_m|steve_parity|FILE.pbtxt
+//   gw-sim run --vessel porcine_liver_v1|porcine_liver_v2|FILE.json
+//              --wire radifocus_m|steve_parity|FILE.pbtxt
 //              --actions FILE.csv|random|wiggle --steps N --seed S --out DIR [--video]
 //   gw-sim sweep --vessel ... --wire ... [--angle-step-deg 15] [--push-mm 60] --out DIR
-//   gw-sim export-vessel --vessel porcine_liver_v1 --out FILE.json
+//   gw-sim export-vessel --vessel porcine_liver_v2 --out FILE.json
 //
 // `run` writes DIR/steps.csv (one row per control step), DIR/wire.png (the vessel tree with
 // the final wire and the tip's path, frontal and lateral) and with --video DIR/fluoro.avi
@@ -27,10 +28,10 @@
 #include "deploy/runtime/process_config.h"
 #include "idl/config/actor_worker.pb.h"
 #include "sim_core/fluoroscopy.h"
-#include "sim_core/porcine_liver.h"
 #include "sim_core/scene_picture.h"
 #include "sim_core/sim_config.h"
 #include "sim_core/simulator.h"
+#include "sim_core/turn_then_push.h"
 #include "sim_core/vessel_file.h"
 #include "sim_core/wire_model.h"
 
@@ -219,16 +220,6 @@ int Run(const gw::deploy::CommandLine& cli) {
   return status;
 }
 
-// Arc length along its branch's centreline of the point of `segment` closest to p.
-double DepthAlongBranch(const gw::sim::VesselTree& vessel, int segment, const Eigen::Vector3d& p) {
-  const gw::sim::Segment& seg = vessel.segments()[segment];
-  const auto& points = vessel.branches()[seg.branch].points_mm;
-  double depth = 0;
-  for (int k = 0; k < seg.index; ++k) depth += (points[k + 1] - points[k]).norm();
-  const Eigen::Vector3d ab = seg.b_mm - seg.a_mm;
-  return depth + ab.norm() * std::clamp((p - seg.a_mm).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-}
-
 // sweep: the simplest manoeuvre, repeated for every base angle: turn the wire at the insertion
 // to the angle, then push straight on. Shows which base angle leads into which branch and how
 // far a plain push gets there (DIR/sweep.csv, DIR/sweep.png with the final wires).
@@ -238,7 +229,6 @@ int Sweep(const gw::deploy::CommandLine& cli) {
   const int step_deg = static_cast<int>(cli.GetInt("angle-step-deg", 1, 180));
   const double push_mm = static_cast<double>(cli.GetInt("push-mm", 1, 400));
   const double speed = 0.5 * setup.limits.max_translation_mm_s;
-  const int push_steps = static_cast<int>(std::ceil(push_mm / (speed * setup.period_s)));
   const std::filesystem::path out = cli.Get("out");
   std::ofstream csv = CreateOutput(out, "sweep.csv");
   csv << "base_angle_deg,first_branch_entered,final_branch,final_depth_mm,tip_x_mm,tip_y_mm,"
@@ -247,36 +237,22 @@ int Sweep(const gw::deploy::CommandLine& cli) {
               speed);
   std::printf("%10s  %-30s %-30s %9s %9s\n", "base angle", "first branch entered", "tip ends in",
               "depth", "max force");
-  const int root = vessel.BranchIndex(vessel.insertion().branch);
   std::vector<gw::sim::ScenePath> paths;
   for (int deg = 0; deg < 360; deg += step_deg) {
     gw::sim::Simulator sim(setup.sim, vessel, setup.period_s, setup.limits);
-    const double angle = deg * 3.14159265358979323846 / 180.0;
     try {
-      while (sim.state().base_angle_rad < angle - 1e-9) {
-        const double rate = (angle - sim.state().base_angle_rad) / setup.period_s;
-        sim.Step(Action{std::min(rate, setup.limits.max_rotation_rad_s), 0});
-      }
-      int first = -1, entangled = 0;
-      double max_force = 0;
-      std::vector<Eigen::Vector3d> tip_path;
-      for (int k = 0; k < push_steps; ++k) {
-        const auto& o = sim.Step(Action{0, speed});
-        if (first < 0 && o.tip_branch != root) first = o.tip_branch;
-        max_force = std::max(max_force, o.max_contact_force_n);
-        entangled += o.signals.entangled;
-        tip_path.push_back(o.tip_mm);
-      }
-      const auto& o = sim.output();
-      const double depth = DepthAlongBranch(vessel, sim.state().segment[0], o.tip_mm);
-      const std::string first_name = first < 0 ? "-" : vessel.branches()[first].name;
-      const std::string& final_name = vessel.branches()[o.tip_branch].name;
-      csv << deg << ',' << first_name << ',' << final_name << ',' << depth << ',' << o.tip_mm.x()
-          << ',' << o.tip_mm.y() << ',' << o.tip_mm.z() << ',' << max_force << ',' << entangled
-          << '\n';
+      const gw::sim::TurnThenPushResult r =
+          gw::sim::TurnThenPush(sim, deg * 3.14159265358979323846 / 180.0, push_mm, speed);
+      const std::string first_name =
+          r.first_branch_entered < 0 ? "-" : vessel.branches()[r.first_branch_entered].name;
+      const std::string& final_name = vessel.branches()[r.final_branch].name;
+      const Eigen::Vector3d& tip = sim.output().tip_mm;
+      csv << deg << ',' << first_name << ',' << final_name << ',' << r.final_depth_mm << ','
+          << tip.x() << ',' << tip.y() << ',' << tip.z() << ',' << r.max_contact_force_n << ','
+          << r.entangled_steps << '\n';
       std::printf("%6d deg  %-30s %-30s %6.1f mm %7.2f N\n", deg, first_name.c_str(),
-                  final_name.c_str(), depth, max_force);
-      paths.push_back({tip_path, cv::Scalar(200, 120, 30), 1});
+                  final_name.c_str(), r.final_depth_mm, r.max_contact_force_n);
+      paths.push_back({r.tip_path_mm, cv::Scalar(200, 120, 30), 1});
     } catch (const gw::sim::SimulationError& e) {
       spdlog::error("base angle {} deg: {}", deg, e.what());
       csv << deg << ",simulation error,,,,,,,\n";
@@ -296,7 +272,7 @@ int Sweep(const gw::deploy::CommandLine& cli) {
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
   cli.AllowPositional("run | sweep | export-vessel");
-  cli.AddFlag("vessel", "NAME|FILE", "porcine_liver_v1 or a centreline JSON file",
+  cli.AddFlag("vessel", "NAME|FILE", "porcine_liver_v1, porcine_liver_v2 or a centreline JSON file",
               "porcine_liver_v1");
   cli.AddFlag("wire", "NAME|FILE", "radifocus_m, steve_parity or a WireConfig text file",
               "radifocus_m");
@@ -323,10 +299,11 @@ int main(int argc, char** argv) {
     if (command == "run") return Run(cli);
     if (command == "sweep") return Sweep(cli);
     if (command == "export-vessel") {
-      const std::string name = cli.Get("vessel");
-      const gw::sim::VesselSpec spec =
-          name == "porcine_liver_v1" ? gw::sim::PorcineLiverV1() : gw::sim::LoadVesselFile(name);
-      std::ofstream(cli.Get("out")) << gw::sim::VesselToJson(spec);
+      const gw::sim::VesselSpec spec = gw::sim::LoadVesselSpec(cli.Get("vessel"));
+      std::ofstream json(cli.Get("out"));
+      json << gw::sim::VesselToJson(spec);
+      json.close();
+      if (!json) throw std::runtime_error("cannot write " + cli.Get("out"));
       return 0;
     }
     throw UsageError("unknown command '" + command + "'");

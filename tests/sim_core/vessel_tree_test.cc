@@ -104,6 +104,61 @@ TEST(PorcineLiver, IsDeterministicAndTheGeneratorVariesIt) {
   }
 }
 
+// v2 = v1 with flared ostia: the same branches and centrelines (so the same targets), every
+// radius at least v1's, widened by the full flare where a branch starts (inside its parent),
+// the widening never growing along the branch, still present just beyond the parent's wall and
+// gone by the end of the flare zone.
+TEST(PorcineLiver, V2FlaresEveryOstiumAndKeepsV1sCentrelines) {
+  const VesselTree v1(PorcineLiverV1());
+  const VesselTree v2 = LoadVessel("porcine_liver_v2");
+  EXPECT_EQ(v2.name(), "porcine_liver_v2");
+  const LiverParameters p = LiverV2Parameters();
+  ASSERT_EQ(v2.branches().size(), v1.branches().size());
+  for (size_t b = 0; b < v1.branches().size(); ++b) {
+    const BranchSpec& a = v1.branches()[b];
+    const BranchSpec& c = v2.branches()[b];
+    ASSERT_EQ(c.name, a.name);
+    ASSERT_EQ(c.points_mm.size(), a.points_mm.size()) << a.name;
+    for (size_t k = 0; k < a.points_mm.size(); ++k) {
+      EXPECT_EQ(c.points_mm[k], a.points_mm[k]) << a.name << " point " << k;
+    }
+    const int parent = v1.parent_of(static_cast<int>(b));
+    if (parent < 0 || !a.navigable) {  // the IVC and the traps are not flared
+      EXPECT_EQ(c.radii_mm, a.radii_mm) << a.name;
+      continue;
+    }
+    const bool vein = parent == 0;
+    const double flare = vein ? p.vein_flare_mm : p.side_flare_mm;
+    const double flare_length = vein ? p.vein_flare_length_mm : p.side_flare_length_mm;
+    EXPECT_NEAR(c.radii_mm[0] - a.radii_mm[0], flare, 1e-12) << a.name;
+    double s_mm = 0, previous_excess = flare, outside_s_mm = -1;
+    bool widened_outside = false;
+    for (size_t k = 0; k < a.points_mm.size(); ++k) {
+      if (k > 0) s_mm += (a.points_mm[k] - a.points_mm[k - 1]).norm();
+      const double excess = c.radii_mm[k] - a.radii_mm[k];
+      EXPECT_GE(excess, 0.0) << a.name << " point " << k;
+      EXPECT_LE(excess, previous_excess + 1e-12) << a.name << " point " << k;
+      previous_excess = excess;
+      double margin = -1e9;  // inside the (flared) parent's lumen?
+      for (int seg = v2.first_segment(parent);
+           seg < static_cast<int>(v2.segments().size()) && v2.segments()[seg].branch == parent;
+           ++seg) {
+        margin = std::max(margin, v2.QuerySegment(seg, a.points_mm[k]).margin_mm);
+      }
+      if (margin > 0 && outside_s_mm < 0) {
+        EXPECT_NEAR(excess, flare, 1e-12) << a.name << " point " << k;
+      }
+      if (margin < 0 && outside_s_mm < 0) outside_s_mm = s_mm;
+      if (margin < 0 && excess > 0) widened_outside = true;
+      if (outside_s_mm >= 0 && s_mm > outside_s_mm + flare_length) {
+        EXPECT_EQ(excess, 0.0) << a.name << " point " << k;
+      }
+    }
+    EXPECT_GE(outside_s_mm, 0.0) << a.name << " never leaves its parent";
+    EXPECT_TRUE(widened_outside) << a.name;
+  }
+}
+
 TEST(VesselFile, RoundTripsTheBuiltInModel) {
   const VesselSpec spec = PorcineLiverV1();
   const VesselSpec back = ParseVesselJson(VesselToJson(spec), "liver.json");
