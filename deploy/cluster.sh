@@ -145,9 +145,13 @@ old=$(pid_of "$run_dir/cluster/supervisor.pid")
 if alive "$old"; then echo "cluster.sh: a cluster already runs in $run_dir (pid $old)" >&2; exit 1; fi
 echo $$ > "$run_dir/cluster/supervisor.pid"
 
-# Catch a config error before anything starts (both print file:line:col messages).
+# Catch a config error before anything starts (both print file:line:col messages). The
+# actors' effective config goes into the run dir (the learner writes its own, config.pbtxt), so
+# that gw-eval --run-dir evaluates under the simulator and view the policy was trained with.
 "$bin_dir/gw-learner" --config "$config" --print-config >/dev/null
-"$bin_dir/gw-actor" --config "$actor_config" --actor-id 0 --print-config >/dev/null
+"$bin_dir/gw-actor" --config "$actor_config" --actor-id 0 --print-config \
+  > "$run_dir/actor_config.pbtxt.tmp"
+mv "$run_dir/actor_config.pbtxt.tmp" "$run_dir/actor_config.pbtxt"
 
 learner_args=(--config "$config" --domain "$domain" --progress-period-s 5)
 [[ -n "$max_wall_s" ]] && learner_args+=(--max-wall-s "$max_wall_s")

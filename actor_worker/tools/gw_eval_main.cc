@@ -7,7 +7,8 @@
 //   gw-eval --run-dir DIR [--checkpoint FILE] [--targets-per-branch N] [--out DIR]
 //           [--actor-config FILE] [--seed S]
 // The policy is the newest checkpoint of the run (or --checkpoint); task and simulator come
-// from the actor config (default: the built-in one). Exit codes: 0 done, 1 error, 2 usage.
+// from the actor config (default: the run dir's actor_config.pbtxt, which deploy/cluster.sh
+// writes, else the built-in one). Exit codes: 0 done, 1 error, 2 usage.
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -43,8 +44,16 @@ int Run(const gw::deploy::CommandLine& cli) {
   std::filesystem::create_directories(out);
   const gw::learner::PolicySnapshot snapshot =
       gw::learner::PolicyFromCheckpoint(gw::learner::ReadCheckpointFile(checkpoint_path));
+  // The run's own actor config (deploy/cluster.sh records it) unless one is given: a policy
+  // trained under one view or vessel is meaningless under another.
+  std::string actor_config = cli.Get("actor-config");
+  if (!cli.IsSet("actor-config") && cli.IsSet("run-dir") &&
+      std::filesystem::exists(std::filesystem::path(cli.Get("run-dir")) / "actor_config.pbtxt")) {
+    actor_config = (std::filesystem::path(cli.Get("run-dir")) / "actor_config.pbtxt").string();
+  }
+  spdlog::info("actor config {}", actor_config);
   gw::config::ActorWorkerConfig actor;
-  gw::config::LoadConfigFile(cli.Get("actor-config"), &actor, [&](gw::config::ConfigChecker& c) {
+  gw::config::LoadConfigFile(actor_config, &actor, [&](gw::config::ConfigChecker& c) {
     gw::actor::CheckActorWorkerConfig(actor, c);
   });
   const gw::sim::VesselTree vessel = gw::sim::LoadVessel(actor.task().vessel());
@@ -84,7 +93,8 @@ int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-eval", "Evaluates a trained policy per main branch.");
   cli.AddFlag("run-dir", "DIR", "run directory whose newest checkpoint is evaluated", "");
   cli.AddFlag("checkpoint", "FILE", "a checkpoint file instead", "");
-  cli.AddFlag("actor-config", "FILE", "actor config: task and simulator",
+  cli.AddFlag("actor-config", "FILE",
+              "actor config: task and simulator (default: RUN_DIR/actor_config.pbtxt if there)",
               gw::deploy::DefaultConfigPath("actor_worker"));
   cli.AddFlag("targets-per-branch", "N", "noise-free episodes per main branch", "50");
   cli.AddFlag("seed", "S", "seed of the targets", "2022");

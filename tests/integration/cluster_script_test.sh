@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # deploy/cluster.sh as a user runs it: `up` with two actors on a small config starts the learner
 # and the actors and prints status lines; `status` sees them; `down` stops everything with a
-# final checkpoint and leaves no process and no /dev/shm file behind. Bounded: every wait has a
-# deadline, and an exit trap kills whatever it started.
+# final checkpoint and leaves no process and no /dev/shm file behind; gw-eval on the run dir uses
+# the actor config the run recorded. Bounded: every wait has a deadline, and an exit trap kills
+# whatever it started.
 set -euo pipefail
 
 repo=${GWNAV_SOURCE_DIR:?GWNAV_SOURCE_DIR not set}
+bin=${GWNAV_BIN_DIR:-$repo/build/bin}
 domain=${GWNAV_TEST_DOMAIN:?GWNAV_TEST_DOMAIN not set}
 tmp=$(mktemp -d /tmp/gwnav_cluster_script.XXXXXX)
 run="$tmp/run"
@@ -63,4 +65,9 @@ grep -q "stop requested: writing a final checkpoint" "$run/logs/learner.log" || 
 # New files only: down may also clean segments that crashed processes left before this test.
 new_shm=$(comm -13 <(echo "$shm_before") <(ls /dev/shm | sort))
 [[ -z "$new_shm" ]] || fail "left in /dev/shm: $new_shm"
-echo "PASS: up, status, logs, down; no process and no /dev/shm file left"
+grep -q "^  max_episode_steps: 30$" "$run/actor_config.pbtxt" || fail "the run dir does not record the actors' config"
+timeout 120 "$bin/gw-eval" --run-dir "$run" --targets-per-branch 1 > "$tmp/eval.log" 2>&1 ||
+  { cat "$tmp/eval.log" >&2; fail "gw-eval on the run dir failed"; }
+grep -q "actor config $run/actor_config.pbtxt" "$tmp/eval.log" ||
+  { cat "$tmp/eval.log" >&2; fail "gw-eval did not take the run's actor config"; }
+echo "PASS: up, status, logs, down, eval; no process and no /dev/shm file left"
