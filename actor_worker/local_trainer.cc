@@ -43,7 +43,7 @@ class Trainer {
   void EnvironmentLoop(int index);
   Job NextJob();
   void RecordEpisode(const Job& job, const Episode& e, const EpisodeSummary& s);
-  void Checkpoint();
+  void Checkpoint(bool final);
   void Progress(double wall_s, double period_s);
   gw::learner::checkpoint::Progress ProgressState(double wall_s);
   double WallS() const { return wall_offset_s_ + Seconds(Clock::now() - start_); }
@@ -213,10 +213,15 @@ gw::learner::checkpoint::Progress Trainer::ProgressState(double wall_s) {
   return p;
 }
 
-void Trainer::Checkpoint() {
-  result_.last_checkpoint = run_->WriteCheckpoint(learner_, ProgressState(WallS()),
-                                                  o_.learner.checkpoint().include_replay(),
-                                                  o_.learner.checkpoint().keep_last());
+void Trainer::Checkpoint(bool final) {
+  const auto& config = o_.learner.checkpoint();
+  if (final) {
+    result_.last_checkpoint = run_->WriteCheckpoint(learner_, ProgressState(WallS()),
+                                                    config.include_replay(), config.keep_last());
+  } else {  // training goes on while the file is written
+    run_->BeginCheckpoint(learner_, ProgressState(WallS()), config.include_replay(),
+                          config.keep_last());
+  }
 }
 
 void Trainer::Progress(double wall_s, double period_s) {
@@ -291,7 +296,7 @@ LocalTrainingResult Trainer::Run() {
       run_->RedrawCurve();
     }
     if (Seconds(now - last_checkpoint) >= o_.learner.checkpoint().every_s()) {
-      Checkpoint();
+      Checkpoint(/*final=*/false);
       last_checkpoint = Clock::now();
     }
     bool done = false;
@@ -322,7 +327,7 @@ LocalTrainingResult Trainer::Run() {
   inbox_.clear();
   Progress(WallS(), std::max(1e-3, Seconds(Clock::now() - last_progress)));
   run_->RedrawCurve();
-  Checkpoint();
+  Checkpoint(/*final=*/true);
   run_->ExportPolicy(*learner_.CurrentPolicy());
   result_.training_env_steps = training_env_steps_;
   result_.updates = learner_.counters().updates;

@@ -72,7 +72,7 @@ class LearnerNode {
   void PollEvalResults();
   void PublishStats();
   void Progress(double period_s);
-  void Checkpoint();
+  void Checkpoint(bool final);
   checkpoint::Progress ProgressState() const;
   void LogRefusal(const std::string& what);
   double WallS() const { return wall_offset_s_ + Seconds(Clock::now() - start_); }
@@ -466,9 +466,13 @@ checkpoint::Progress LearnerNode::ProgressState() const {
   return p;
 }
 
-void LearnerNode::Checkpoint() {
-  run_.WriteCheckpoint(learner_, ProgressState(), o_.config.checkpoint().include_replay(),
-                       o_.config.checkpoint().keep_last());
+void LearnerNode::Checkpoint(bool final) {
+  const auto& config = o_.config.checkpoint();
+  if (final) {
+    run_.WriteCheckpoint(learner_, ProgressState(), config.include_replay(), config.keep_last());
+  } else {  // training goes on while the file is written
+    run_.BeginCheckpoint(learner_, ProgressState(), config.include_replay(), config.keep_last());
+  }
   spdlog::info("checkpoint holds replay {} transitions, {} updates, policy version {}",
                learner_.replay_transitions(), learner_.counters().updates,
                learner_.counters().policy_version);
@@ -504,7 +508,7 @@ LearnerNodeResult LearnerNode::Run() {
       run_.RedrawCurve();
     }
     if (Seconds(now - last_checkpoint) >= o_.config.checkpoint().every_s()) {
-      Checkpoint();
+      Checkpoint(/*final=*/false);
       last_checkpoint = Clock::now();
     }
     if (latest_success_rate_ >= o_.stop_at_success_rate) {
@@ -525,7 +529,7 @@ LearnerNodeResult LearnerNode::Run() {
   IngestWaiting();
   Progress(std::max(1e-3, Seconds(Clock::now() - last_progress)));
   run_.RedrawCurve();
-  Checkpoint();
+  Checkpoint(/*final=*/true);
   run_.ExportPolicy(*learner_.CurrentPolicy());
   result_.training_env_steps = training_env_steps_;
   result_.updates = learner_.counters().updates;

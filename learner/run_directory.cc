@@ -84,7 +84,13 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool resume,
       "eval_success_rate,policy_version,rejected_episodes,failed_episodes");
 }
 
-RunDirectory::~RunDirectory() = default;
+RunDirectory::~RunDirectory() {
+  try {
+    FinishCheckpoint();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+  }
+}
 
 std::vector<EvaluationPoint> ReadEvaluations(const std::filesystem::path& run_dir,
                                              bool skip_short_rows) {
@@ -191,18 +197,63 @@ void RunDirectory::RedrawCurve() const {
   }
 }
 
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+double SecondsSince(SteadyClock::time_point t0) {
+  return std::chrono::duration<double>(SteadyClock::now() - t0).count();
+}
+
+// Serialises, writes atomically, prunes and logs; runs on either thread.
+std::filesystem::path StoreCheckpoint(const checkpoint::Checkpoint& c,
+                                      const std::filesystem::path& run_dir, int64_t updates,
+                                      int keep_last, double capture_s) {
+  const auto t0 = SteadyClock::now();
+  const auto path = CheckpointPath(run_dir, updates);
+  WriteCheckpointFile(c, path);
+  PruneCheckpoints(run_dir, keep_last);
+  spdlog::info("checkpoint {} ({:.1f} MB; captured in {:.2f} s, written in {:.2f} s)",
+               path.filename().string(), std::filesystem::file_size(path) / 1e6, capture_s,
+               SecondsSince(t0));
+  return path;
+}
+
+}  // namespace
+
 std::filesystem::path RunDirectory::WriteCheckpoint(Learner& learner,
                                                     const checkpoint::Progress& progress,
                                                     bool include_replay, int keep_last) {
-  const auto t0 = std::chrono::steady_clock::now();
+  std::lock_guard lock(checkpoint_mutex_);
+  FinishCheckpointLocked();
+  const auto t0 = SteadyClock::now();
   const auto c = CaptureCheckpoint(learner, progress, include_replay);
-  const auto path = CheckpointPath(dir_, learner.counters().updates);
-  WriteCheckpointFile(c, path);
-  PruneCheckpoints(dir_, keep_last);
-  spdlog::info("checkpoint {} ({:.1f} MB, {:.2f} s)", path.filename().string(),
-               std::filesystem::file_size(path) / 1e6,
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  return path;
+  return StoreCheckpoint(c, dir_, learner.counters().updates, keep_last, SecondsSince(t0));
+}
+
+void RunDirectory::BeginCheckpoint(Learner& learner, const checkpoint::Progress& progress,
+                                   bool include_replay, int keep_last) {
+  std::lock_guard lock(checkpoint_mutex_);
+  FinishCheckpointLocked();
+  const auto t0 = SteadyClock::now();
+  auto c = std::make_shared<const checkpoint::Checkpoint>(
+      CaptureCheckpoint(learner, progress, include_replay));
+  const double capture_s = SecondsSince(t0);
+  pending_checkpoint_ =
+      std::async(std::launch::async, [c, dir = dir_, updates = learner.counters().updates,
+                                      keep_last, capture_s] {
+        return StoreCheckpoint(*c, dir, updates, keep_last, capture_s);
+      });
+}
+
+std::filesystem::path RunDirectory::FinishCheckpoint() {
+  std::lock_guard lock(checkpoint_mutex_);
+  return FinishCheckpointLocked();
+}
+
+std::filesystem::path RunDirectory::FinishCheckpointLocked() {
+  if (!pending_checkpoint_.valid()) return {};
+  return pending_checkpoint_.get();  // rethrows the write's error
 }
 
 void RunDirectory::ExportPolicy(const PolicySnapshot& policy) const {

@@ -7,7 +7,8 @@
 //   episodes.csv        one row per finished episode, training and evaluation
 //   learning_curve.png  evaluation success (and training success) over training env steps,
 //                       redrawn on demand (like the paper's Fig. 4)
-//   checkpoints/        ckpt-<updates>.gwck, the newest keep_last of them
+//   checkpoints/        ckpt-<updates>.gwck, the newest keep_last of them (written atomically,
+//                       in the background while training goes on)
 //   policy.onnx         the actor, exported when the run stops
 //
 // A new run refuses a folder that already holds checkpoints; a resumed one needs one. Resuming
@@ -18,6 +19,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -75,18 +77,31 @@ class RunDirectory {
   void RecordMetrics(const MetricsRow& row);
   void RedrawCurve() const;
 
-  // Captures, writes atomically and prunes; returns the file.
+  // Captures, writes atomically and prunes; returns the file. Waits for a background write
+  // first (so checkpoints land in order and the newest one is this).
   std::filesystem::path WriteCheckpoint(Learner& learner, const checkpoint::Progress& progress,
                                         bool include_replay, int keep_last);
+  // The same, but only the capture (a consistent copy of the learner) runs on the caller's
+  // thread; serialising, the fsync'ed write and pruning run on a background thread, so a
+  // 200 MB replay does not stall training for seconds. At most one write is in flight: a new
+  // one waits for the last. An error of a background write is rethrown by the next call of
+  // BeginCheckpoint, FinishCheckpoint or WriteCheckpoint.
+  void BeginCheckpoint(Learner& learner, const checkpoint::Progress& progress,
+                       bool include_replay, int keep_last);
+  // Waits for the background write, if any; returns its file (empty if there was none).
+  std::filesystem::path FinishCheckpoint();
   void ExportPolicy(const PolicySnapshot& policy) const;
 
  private:
   class CsvFile;
+  std::filesystem::path FinishCheckpointLocked();
   std::filesystem::path dir_;
   mutable std::mutex mutex_;
   std::unique_ptr<CsvFile> episodes_csv_, evaluations_csv_, metrics_csv_;
   std::vector<std::pair<double, double>> eval_curve_, train_curve_;  // (env steps, success)
   bool resume_ = false;
+  std::mutex checkpoint_mutex_;                            // guards pending_checkpoint_
+  std::future<std::filesystem::path> pending_checkpoint_;  // the background write
 };
 
 // (training env steps, wall_s, success rate) of every round in a run dir's evaluations.csv.

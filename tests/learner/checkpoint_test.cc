@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "learner/run_directory.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/support/child_process.h"
 
@@ -182,6 +183,41 @@ TEST(CheckpointFiles, ListedNewestFirstAndPruned) {
     ++files;
   }
   EXPECT_EQ(files, 2);
+}
+
+// The periodic checkpoint of the learner process: captured on the training thread, written on
+// a background one while updates go on. The file must hold the state of the capture, not of
+// the updates made during the write.
+TEST(CheckpointFiles, ABackgroundCheckpointHoldsTheStateAtItsCaptureWhileTrainingGoesOn) {
+  const std::filesystem::path dir(gw::testing::MakeTempDir("checkpoint_background"));
+  RunDirectory run(dir, false, "# test\n");
+  std::mt19937_64 rng(3);
+  auto learner = MakeLearner();
+  Feed(learner.get(), &rng, 12, 10);
+  const int64_t captured_updates = learner->counters().updates;
+  const std::string captured = CaptureCheckpoint(*learner, {}, true).SerializeAsString();
+  run.BeginCheckpoint(*learner, {}, true, 3);
+  Feed(learner.get(), &rng, 4, 10);  // training goes on during the write
+  const std::filesystem::path path = run.FinishCheckpoint();
+  EXPECT_EQ(path, CheckpointPath(dir, captured_updates));
+  EXPECT_EQ(ReadCheckpointFile(path).SerializeAsString(), captured);
+  EXPECT_EQ(run.FinishCheckpoint(), std::filesystem::path());  // nothing in flight any more
+  // The next one, written in the foreground, is the newest.
+  const std::filesystem::path next = run.WriteCheckpoint(*learner, {}, true, 3);
+  EXPECT_EQ(ListCheckpoints(dir).front(), next);
+  EXPECT_EQ(next, CheckpointPath(dir, learner->counters().updates));
+}
+
+TEST(CheckpointFiles, AFailedBackgroundWriteIsReportedByTheNextCall) {
+  const std::filesystem::path dir(gw::testing::MakeTempDir("checkpoint_background_error"));
+  RunDirectory run(dir, false, "# test\n");
+  std::mt19937_64 rng(4);
+  auto learner = MakeLearner();
+  Feed(learner.get(), &rng, 6, 0);
+  std::filesystem::remove_all(dir / "checkpoints");
+  std::ofstream(dir / "checkpoints") << "a file where the folder should be";
+  run.BeginCheckpoint(*learner, {}, false, 3);
+  EXPECT_THROW(run.FinishCheckpoint(), std::exception);
 }
 
 }  // namespace
