@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "learner/checkpoint.h"
+#include "learner/run_progress.h"
 #include "sim_core/simulator.h"
 
 namespace gw::actor {
@@ -46,25 +47,22 @@ class Trainer {
   void Checkpoint(bool final);
   void Progress(double wall_s, double period_s);
   gw::learner::checkpoint::Progress ProgressState(double wall_s);
-  double WallS() const { return wall_offset_s_ + Seconds(Clock::now() - start_); }
+  double WallS() const { return progress_.wall_offset_s + Seconds(Clock::now() - start_); }
 
   LocalTrainerOptions o_;
   gw::learner::EpisodeDims dims_;
   gw::learner::Learner learner_;
   std::atomic<bool> stop_{false};
   Clock::time_point start_ = Clock::now();
-  double wall_offset_s_ = 0;
 
   std::mutex mutex_;  // everything below
   std::condition_variable inbox_changed_;
   std::deque<Episode> inbox_;
-  int64_t training_started_ = 0, training_episodes_ = 0, evaluation_episodes_ = 0;
-  int64_t training_env_steps_ = 0, evaluation_env_steps_ = 0, failed_episodes_ = 0;
-  int64_t next_evaluation_at_ = 0, evaluation_rounds_ = 0, round_to_hand_ = 0, round_done_ = 0;
+  gw::learner::RunProgress progress_;
+  int64_t training_started_ = 0, failed_episodes_ = 0, round_to_hand_ = 0, round_done_ = 0;
   int64_t open_round_ = -1;
   EvaluationRound round_;
   std::deque<bool> recent_training_success_;
-  double best_success_rate_ = 0;
   double latest_success_rate_ = -1;
   LocalTrainingResult result_;
   std::unique_ptr<gw::learner::RunDirectory> run_;
@@ -77,22 +75,13 @@ class Trainer {
 void Trainer::Prepare() {
   run_ =
       std::make_unique<gw::learner::RunDirectory>(o_.run_dir, o_.resume, o_.effective_config_text);
-  next_evaluation_at_ = o_.learner.evaluation().every_training_episodes();
+  progress_.next_evaluation_at_episode = o_.learner.evaluation().every_training_episodes();
   if (const auto c = run_->ReadNewestCheckpoint()) {
     gw::learner::RestoreCheckpoint(*c, &learner_);
-    const auto& p = c->progress();
-    training_episodes_ = training_started_ = p.training_episodes();
-    evaluation_episodes_ = p.evaluation_episodes();
-    training_env_steps_ = p.training_env_steps();
-    evaluation_env_steps_ = p.evaluation_env_steps();
-    evaluation_rounds_ = p.evaluation_rounds();
-    wall_offset_s_ = p.wall_s();
-    best_success_rate_ = p.best_success_rate();
-    next_evaluation_at_ = std::max<int64_t>(p.next_evaluation_at_episode(), training_started_);
-    result_.first_success_90_wall_s = p.first_success_90_wall_s();
-    result_.first_success_90_env_steps = p.first_success_90_env_steps();
+    progress_ = gw::learner::RunProgress::FromCheckpoint(c->progress());
+    training_started_ = progress_.training_episodes;
     spdlog::info("resumed at {} updates, {} training episodes, {} env steps",
-                 learner_.counters().updates, training_episodes_, training_env_steps_);
+                 learner_.counters().updates, progress_.training_episodes, progress_.training_env_steps);
   }
 }
 
@@ -102,15 +91,15 @@ Job Trainer::NextJob() {
     --round_to_hand_;
     return {true, open_round_};
   }
-  if (open_round_ < 0 && training_started_ >= next_evaluation_at_) {
-    open_round_ = ++evaluation_rounds_;
+  if (open_round_ < 0 && training_started_ >= progress_.next_evaluation_at_episode) {
+    open_round_ = ++progress_.evaluation_rounds;
     round_ = EvaluationRound{};
     round_.round = open_round_;
-    round_.training_env_steps = training_env_steps_;
-    round_.training_episodes = training_episodes_;
+    round_.training_env_steps = progress_.training_env_steps;
+    round_.training_episodes = progress_.training_episodes;
     round_done_ = 0;
     round_to_hand_ = o_.learner.evaluation().episodes() - 1;
-    next_evaluation_at_ = training_started_ + o_.learner.evaluation().every_training_episodes();
+    progress_.next_evaluation_at_episode = training_started_ + o_.learner.evaluation().every_training_episodes();
     return {true, open_round_};
   }
   ++training_started_;
@@ -120,16 +109,16 @@ Job Trainer::NextJob() {
 void Trainer::RecordEpisode(const Job& job, const Episode& e, const EpisodeSummary& s) {
   std::lock_guard<std::mutex> lock(mutex_);
   const double wall = WallS();
-  const int64_t index = job.evaluation ? ++evaluation_episodes_ : ++training_episodes_;
+  const int64_t index = job.evaluation ? ++progress_.evaluation_episodes : ++progress_.training_episodes;
   run_->RecordEpisode(wall, job.evaluation, index, s.outcome, s.steps, e.target_label,
                       e.policy_version, s.rotation_sign_changes);
   if (!job.evaluation) {
-    training_env_steps_ += s.steps;
+    progress_.training_env_steps += s.steps;
     recent_training_success_.push_back(s.success);
     if (recent_training_success_.size() > 100) recent_training_success_.pop_front();
     return;
   }
-  evaluation_env_steps_ += s.steps;
+  progress_.evaluation_env_steps += s.steps;
   if (job.round != open_round_) return;  // a round abandoned by a stop
   ++round_.outcomes[static_cast<int>(s.outcome)];
   if (++round_done_ < o_.learner.evaluation().episodes()) return;
@@ -138,10 +127,10 @@ void Trainer::RecordEpisode(const Job& job, const Episode& e, const EpisodeSumma
   round_.wall_s = wall;
   run_->RecordRound(round_);
   latest_success_rate_ = round_.success_rate;
-  best_success_rate_ = std::max(best_success_rate_, round_.success_rate);
-  if (round_.success_rate >= 0.9 && result_.first_success_90_wall_s < 0) {
-    result_.first_success_90_wall_s = wall;
-    result_.first_success_90_env_steps = round_.training_env_steps;
+  progress_.best_success_rate = std::max(progress_.best_success_rate, round_.success_rate);
+  if (round_.success_rate >= 0.9 && progress_.first_success_90_wall_s < 0) {
+    progress_.first_success_90_wall_s = wall;
+    progress_.first_success_90_env_steps = round_.training_env_steps;
   }
   result_.rounds.push_back(round_);
   open_round_ = -1;
@@ -197,20 +186,8 @@ void Trainer::EnvironmentLoop(int index) {
 }
 
 gw::learner::checkpoint::Progress Trainer::ProgressState(double wall_s) {
-  gw::learner::checkpoint::Progress p;
   std::lock_guard<std::mutex> lock(mutex_);
-  p.set_training_episodes(training_episodes_);
-  p.set_evaluation_episodes(evaluation_episodes_);
-  p.set_training_env_steps(training_env_steps_);
-  p.set_evaluation_env_steps(evaluation_env_steps_);
-  // An open round is redone after a resume.
-  p.set_evaluation_rounds(open_round_ >= 0 ? evaluation_rounds_ - 1 : evaluation_rounds_);
-  p.set_next_evaluation_at_episode(open_round_ >= 0 ? training_episodes_ : next_evaluation_at_);
-  p.set_wall_s(wall_s);
-  p.set_best_success_rate(best_success_rate_);
-  p.set_first_success_90_wall_s(result_.first_success_90_wall_s);
-  p.set_first_success_90_env_steps(result_.first_success_90_env_steps);
-  return p;
+  return progress_.ToCheckpoint(open_round_ >= 0, wall_s);
 }
 
 void Trainer::Checkpoint(bool final) {
@@ -229,9 +206,9 @@ void Trainer::Progress(double wall_s, double period_s) {
   gw::learner::MetricsRow m;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    m.training_env_steps = training_env_steps_;
-    m.evaluation_env_steps = evaluation_env_steps_;
-    m.training_episodes = training_episodes_;
+    m.training_env_steps = progress_.training_env_steps;
+    m.evaluation_env_steps = progress_.evaluation_env_steps;
+    m.training_episodes = progress_.training_episodes;
     m.failed_episodes = failed_episodes_;
     for (bool s : recent_training_success_) m.train_success_rate_100 += s;
     if (!recent_training_success_.empty()) {
@@ -261,7 +238,7 @@ LocalTrainingResult Trainer::Run() {
   Prepare();
   {
     const auto c = learner_.counters();
-    last_steps_ = training_env_steps_;
+    last_steps_ = progress_.training_env_steps;
     last_updates_ = c.updates;
   }
   spdlog::info("training in {} with {} environment threads (observation {}, goal {}, action {})",
@@ -310,7 +287,7 @@ LocalTrainingResult Trainer::Run() {
           done = true;
         }
       }
-      if (training_env_steps_ >= o_.max_env_steps) done = true;
+      if (progress_.training_env_steps >= o_.max_env_steps) done = true;
     }
     if (Seconds(now - invocation_start) >= o_.max_wall_s) done = true;
     if (o_.stop_requested && o_.stop_requested()) {
@@ -329,7 +306,9 @@ LocalTrainingResult Trainer::Run() {
   run_->RedrawCurve();
   Checkpoint(/*final=*/true);
   run_->ExportPolicy(*learner_.CurrentPolicy());
-  result_.training_env_steps = training_env_steps_;
+  result_.training_env_steps = progress_.training_env_steps;
+  result_.first_success_90_wall_s = progress_.first_success_90_wall_s;
+  result_.first_success_90_env_steps = progress_.first_success_90_env_steps;
   result_.updates = learner_.counters().updates;
   result_.wall_s = WallS();
   return result_;

@@ -37,7 +37,8 @@ set(learner_sources
   rate_limiter.cc
   replay_buffer.cc
   learning_curve.cc
-  run_directory.cc)
+  run_directory.cc
+  run_progress.cc)
 add_library(learner STATIC ${learner_sources} ${learner_proto_sources})
 target_include_directories(learner PUBLIC ${CMAKE_SOURCE_DIR} ${GWNAV_PROTO_OUT})
 target_link_libraries(learner PUBLIC idl_config idl deploy Eigen3::Eigen ${OpenCV_LIBS})

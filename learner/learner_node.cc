@@ -15,6 +15,7 @@
 #include "learner/learner.h"
 #include "learner/policy_weights.h"
 #include "learner/run_directory.h"
+#include "learner/run_progress.h"
 
 namespace gw::learner {
 namespace {
@@ -75,7 +76,7 @@ class LearnerNode {
   void Checkpoint(bool final);
   checkpoint::Progress ProgressState() const;
   void LogRefusal(const std::string& what);
-  double WallS() const { return wall_offset_s_ + Seconds(Clock::now() - start_); }
+  double WallS() const { return progress_.wall_offset_s + Seconds(Clock::now() - start_); }
   uint64_t NewestVersion() const {
     return static_cast<uint64_t>(learner_.counters().policy_version);
   }
@@ -95,16 +96,13 @@ class LearnerNode {
   gw::dds::Writer<wire::ActorControl> control_writer_;
 
   Clock::time_point start_ = Clock::now();
-  double wall_offset_s_ = 0;
   std::map<uint32_t, ActorInfo> actors_;
   std::deque<Episode> waiting_;
   int64_t published_version_ = -1;
   uint64_t next_command_seq_;
-  int64_t training_episodes_ = 0, training_env_steps_ = 0;
-  int64_t evaluation_episodes_ = 0, evaluation_env_steps_ = 0;
-  int64_t evaluation_rounds_ = 0, next_evaluation_at_ = 0;
+  RunProgress progress_;
   int64_t refusals_ = 0;
-  double best_success_rate_ = 0, latest_success_rate_ = -1;
+  double latest_success_rate_ = -1;
   std::optional<OpenRound> open_;
   std::deque<bool> recent_training_success_;
   std::vector<int64_t> staleness_;  // versions behind, per episode of this progress period
@@ -148,29 +146,19 @@ LearnerNode::LearnerNode(const LearnerNodeOptions& o)
   next_command_seq_ = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                                 std::chrono::system_clock::now().time_since_epoch())
                                                 .count());
-  next_evaluation_at_ = o.config.evaluation().every_training_episodes();
+  progress_.next_evaluation_at_episode = o.config.evaluation().every_training_episodes();
 }
 
 void LearnerNode::Restore() {
   const auto c = run_.ReadNewestCheckpoint();
   if (!c) return;
   RestoreCheckpoint(*c, &learner_);
-  const auto& p = c->progress();
-  training_episodes_ = p.training_episodes();
-  evaluation_episodes_ = p.evaluation_episodes();
-  training_env_steps_ = p.training_env_steps();
-  evaluation_env_steps_ = p.evaluation_env_steps();
-  evaluation_rounds_ = p.evaluation_rounds();
-  wall_offset_s_ = p.wall_s();
-  best_success_rate_ = p.best_success_rate();
-  next_evaluation_at_ = std::max<int64_t>(p.next_evaluation_at_episode(), training_episodes_);
-  result_.first_success_90_wall_s = p.first_success_90_wall_s();
-  result_.first_success_90_env_steps = p.first_success_90_env_steps();
+  progress_ = RunProgress::FromCheckpoint(c->progress());
   spdlog::info(
       "resumed at {} updates, policy version {}, {} training episodes, {} env steps, replay {} "
       "transitions",
-      learner_.counters().updates, learner_.counters().policy_version, training_episodes_,
-      training_env_steps_, learner_.replay_transitions());
+      learner_.counters().updates, learner_.counters().policy_version, progress_.training_episodes,
+      progress_.training_env_steps, learner_.replay_transitions());
 }
 
 void LearnerNode::LiftVersionAboveActors() {
@@ -259,14 +247,14 @@ void LearnerNode::IngestWaiting() {
       LogRefusal("episode refused: " + error);
       continue;
     }
-    ++training_episodes_;
-    training_env_steps_ += e.transitions();
+    ++progress_.training_episodes;
+    progress_.training_env_steps += e.transitions();
     const bool success = e.outcome == EpisodeOutcome::kSuccess;
     recent_training_success_.push_back(success);
     if (recent_training_success_.size() > 100) recent_training_success_.pop_front();
     staleness_.push_back(
         std::max<int64_t>(0, learner_.counters().policy_version - e.policy_version));
-    run_.RecordEpisode(WallS(), false, training_episodes_, e.outcome, e.transitions(), "",
+    run_.RecordEpisode(WallS(), false, progress_.training_episodes, e.outcome, e.transitions(), "",
                        e.policy_version, -1);
   }
 }
@@ -290,14 +278,14 @@ void LearnerNode::PublishWeightsIfNew() {
 }
 
 void LearnerNode::MaybeOpenRound() {
-  if (open_ || training_episodes_ < next_evaluation_at_) return;
+  if (open_ || progress_.training_episodes < progress_.next_evaluation_at_episode) return;
   open_.emplace();
-  open_->round.round = ++evaluation_rounds_;
-  open_->round.training_env_steps = training_env_steps_;
-  open_->round.training_episodes = training_episodes_;
+  open_->round.round = ++progress_.evaluation_rounds;
+  open_->round.training_env_steps = progress_.training_env_steps;
+  open_->round.training_episodes = progress_.training_episodes;
   open_->min_policy_version = NewestVersion();
   open_->unassigned = static_cast<uint32_t>(o_.config.evaluation().episodes());
-  next_evaluation_at_ = training_episodes_ + o_.config.evaluation().every_training_episodes();
+  progress_.next_evaluation_at_episode = progress_.training_episodes + o_.config.evaluation().every_training_episodes();
   spdlog::info("evaluation round {}: {} episodes over {} live actors (policy version {})",
                open_->round.round, open_->unassigned, actors_.size(), open_->min_policy_version);
 }
@@ -363,9 +351,9 @@ void LearnerNode::PollEvalResults() {
     ++share->second.received;
     ++open_->round.outcomes[outcome];
     open_->env_steps += r->steps();
-    ++evaluation_episodes_;
-    evaluation_env_steps_ += r->steps();
-    run_.RecordEpisode(WallS(), true, evaluation_episodes_, static_cast<EpisodeOutcome>(outcome),
+    ++progress_.evaluation_episodes;
+    progress_.evaluation_env_steps += r->steps();
+    run_.RecordEpisode(WallS(), true, progress_.evaluation_episodes, static_cast<EpisodeOutcome>(outcome),
                        static_cast<int>(r->steps()), r->target_branch(),
                        static_cast<int64_t>(r->policy_version()),
                        static_cast<int>(r->rotation_sign_changes_per_s() * r->time_s() + 0.5f));
@@ -378,10 +366,10 @@ void LearnerNode::PollEvalResults() {
   run_.RecordRound(round);
   run_.RedrawCurve();
   latest_success_rate_ = round.success_rate;
-  best_success_rate_ = std::max(best_success_rate_, round.success_rate);
-  if (round.success_rate >= 0.9 && result_.first_success_90_wall_s < 0) {
-    result_.first_success_90_wall_s = round.wall_s;
-    result_.first_success_90_env_steps = round.training_env_steps;
+  progress_.best_success_rate = std::max(progress_.best_success_rate, round.success_rate);
+  if (round.success_rate >= 0.9 && progress_.first_success_90_wall_s < 0) {
+    progress_.first_success_90_wall_s = round.wall_s;
+    progress_.first_success_90_env_steps = round.training_env_steps;
   }
   open_.reset();
 }
@@ -390,14 +378,14 @@ void LearnerNode::PublishStats() {
   const LearnerCounters c = learner_.counters();
   const AssemblerCounters& a = assembler_.counters();
   wire::TrainingStats s;
-  s.env_steps(static_cast<uint64_t>(training_env_steps_));
+  s.env_steps(static_cast<uint64_t>(progress_.training_env_steps));
   s.updates(static_cast<uint64_t>(c.updates));
-  s.episodes(static_cast<uint64_t>(training_episodes_));
+  s.episodes(static_cast<uint64_t>(progress_.training_episodes));
   s.policy_version(static_cast<uint64_t>(c.policy_version));
   s.replay_transitions(static_cast<uint64_t>(learner_.replay_transitions()));
   s.chunks_rejected(static_cast<uint64_t>(a.chunks_rejected));
   s.episodes_dropped(static_cast<uint64_t>(a.episodes_dropped + c.rejected_episodes));
-  s.eval_round(static_cast<uint64_t>(evaluation_rounds_ - (open_ ? 1 : 0)));
+  s.eval_round(static_cast<uint64_t>(progress_.evaluation_rounds - (open_ ? 1 : 0)));
   s.success_rate(static_cast<float>(latest_success_rate_));
   s.env_steps_per_s(static_cast<float>(stats_steps_per_s_));
   s.updates_per_s(static_cast<float>(stats_updates_per_s_));
@@ -414,14 +402,14 @@ void LearnerNode::Progress(double period_s) {
   const LearnerCounters c = learner_.counters();
   MetricsRow m;
   m.wall_s = WallS();
-  m.training_env_steps = training_env_steps_;
-  m.evaluation_env_steps = evaluation_env_steps_;
-  m.training_episodes = training_episodes_;
+  m.training_env_steps = progress_.training_env_steps;
+  m.evaluation_env_steps = progress_.evaluation_env_steps;
+  m.training_episodes = progress_.training_episodes;
   m.updates = c.updates;
   m.replay_transitions = learner_.replay_transitions();
-  m.env_steps_per_s = stats_steps_per_s_ = (training_env_steps_ - last_steps_) / period_s;
+  m.env_steps_per_s = stats_steps_per_s_ = (progress_.training_env_steps - last_steps_) / period_s;
   m.updates_per_s = stats_updates_per_s_ = (c.updates - last_updates_) / period_s;
-  last_steps_ = training_env_steps_;
+  last_steps_ = progress_.training_env_steps;
   last_updates_ = c.updates;
   const double n = std::max<int64_t>(loss_count_, 1);
   m.critic_loss = loss_critic_ / n;
@@ -451,19 +439,7 @@ void LearnerNode::Progress(double period_s) {
 }
 
 checkpoint::Progress LearnerNode::ProgressState() const {
-  checkpoint::Progress p;
-  p.set_training_episodes(training_episodes_);
-  p.set_evaluation_episodes(evaluation_episodes_);
-  p.set_training_env_steps(training_env_steps_);
-  p.set_evaluation_env_steps(evaluation_env_steps_);
-  // An open round is redone after a resume.
-  p.set_evaluation_rounds(open_ ? evaluation_rounds_ - 1 : evaluation_rounds_);
-  p.set_next_evaluation_at_episode(open_ ? training_episodes_ : next_evaluation_at_);
-  p.set_wall_s(WallS());
-  p.set_best_success_rate(best_success_rate_);
-  p.set_first_success_90_wall_s(result_.first_success_90_wall_s);
-  p.set_first_success_90_env_steps(result_.first_success_90_env_steps);
-  return p;
+  return progress_.ToCheckpoint(open_.has_value(), WallS());
 }
 
 void LearnerNode::Checkpoint(bool final) {
@@ -481,7 +457,7 @@ void LearnerNode::Checkpoint(bool final) {
 LearnerNodeResult LearnerNode::Run() {
   Restore();
   if (o_.resume) LiftVersionAboveActors();
-  last_steps_ = training_env_steps_;
+  last_steps_ = progress_.training_env_steps;
   last_updates_ = learner_.counters().updates;
   spdlog::info("learner on DDS domain {} ({}), run dir {} (observation {}, goal {}, action {})",
                participant_.domain_id(), participant_.profile(), o_.run_dir.string(),
@@ -531,7 +507,9 @@ LearnerNodeResult LearnerNode::Run() {
   run_.RedrawCurve();
   Checkpoint(/*final=*/true);
   run_.ExportPolicy(*learner_.CurrentPolicy());
-  result_.training_env_steps = training_env_steps_;
+  result_.training_env_steps = progress_.training_env_steps;
+  result_.first_success_90_wall_s = progress_.first_success_90_wall_s;
+  result_.first_success_90_env_steps = progress_.first_success_90_env_steps;
   result_.updates = learner_.counters().updates;
   result_.wall_s = WallS();
   return result_;

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "learner/run_directory.h"
+#include "learner/run_progress.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/support/child_process.h"
 
@@ -183,6 +184,29 @@ TEST(CheckpointFiles, ListedNewestFirstAndPruned) {
     ++files;
   }
   EXPECT_EQ(files, 2);
+}
+
+TEST(RunProgress, ARoundOpenAtTheCheckpointIsRedoneAfterTheResume) {
+  RunProgress p;
+  p.training_episodes = 1600;
+  p.evaluation_episodes = 300;
+  p.training_env_steps = 400000;
+  p.evaluation_env_steps = 60000;
+  p.evaluation_rounds = 3;  // the third is open
+  p.next_evaluation_at_episode = 2250;
+  p.wall_offset_s = 10;
+  p.best_success_rate = 0.6;
+  const RunProgress closed = RunProgress::FromCheckpoint(p.ToCheckpoint(false, 123.5));
+  EXPECT_EQ(closed.evaluation_rounds, 3);
+  EXPECT_EQ(closed.next_evaluation_at_episode, 2250);
+  EXPECT_EQ(closed.wall_offset_s, 123.5);
+  EXPECT_EQ(closed.training_env_steps, 400000);
+  EXPECT_EQ(closed.evaluation_env_steps, 60000);
+  EXPECT_EQ(closed.best_success_rate, 0.6);
+  EXPECT_LT(closed.first_success_90_wall_s, 0);
+  const RunProgress open = RunProgress::FromCheckpoint(p.ToCheckpoint(true, 123.5));
+  EXPECT_EQ(open.evaluation_rounds, 2);
+  EXPECT_EQ(open.next_evaluation_at_episode, 1600);  // due at once
 }
 
 // The periodic checkpoint of the learner process: captured on the training thread, written on
