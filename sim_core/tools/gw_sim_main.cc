@@ -112,6 +112,7 @@ struct Setup {
   gw::config::SimConfig sim;
   double period_s = 0;
   gw::sim::ActionLimits limits;
+  std::string vessel;  // --vessel, else the config's task.vessel
 };
 
 Setup ReadSetup(const gw::deploy::CommandLine& cli) {
@@ -126,6 +127,7 @@ Setup ReadSetup(const gw::deploy::CommandLine& cli) {
   setup.period_s = 1.0 / setup.actor.task().control_frequency_hz();
   setup.limits = {setup.actor.task().max_rotation_speed_rad_s(),
                   setup.actor.task().max_translation_speed_mm_s()};
+  setup.vessel = cli.IsSet("vessel") ? cli.Get("vessel") : setup.actor.task().vessel();
   return setup;
 }
 
@@ -134,7 +136,7 @@ int Run(const gw::deploy::CommandLine& cli) {
   const gw::config::ActorWorkerConfig& actor = setup.actor;
   const gw::config::SimConfig& sim_config = setup.sim;
   const gw::sim::ActionLimits& limits = setup.limits;
-  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(cli.Get("vessel"));
+  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(setup.vessel);
   gw::sim::Simulator sim(sim_config, vessel, setup.period_s, limits);
 
   const std::string source = cli.Get("actions");
@@ -225,7 +227,7 @@ int Run(const gw::deploy::CommandLine& cli) {
 // far a plain push gets there (DIR/sweep.csv, DIR/sweep.png with the final wires).
 int Sweep(const gw::deploy::CommandLine& cli) {
   const Setup setup = ReadSetup(cli);
-  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(cli.Get("vessel"));
+  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(setup.vessel);
   const int step_deg = static_cast<int>(cli.GetInt("angle-step-deg", 1, 180));
   const double push_mm = static_cast<double>(cli.GetInt("push-mm", 1, 400));
   const double speed = 0.5 * setup.limits.max_translation_mm_s;
@@ -272,8 +274,10 @@ int Sweep(const gw::deploy::CommandLine& cli) {
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
   cli.AllowPositional("run | sweep | export-vessel");
-  cli.AddFlag("vessel", "NAME|FILE", "porcine_liver_v1, porcine_liver_v2 or a centreline JSON file",
-              "porcine_liver_v1");
+  cli.AddFlag("vessel", "NAME|FILE",
+              "porcine_liver_v1, porcine_liver_v2 or a centreline JSON file (default: the "
+              "config's task.vessel)",
+              "");
   cli.AddFlag("wire", "NAME|FILE", "radifocus_m, steve_parity or a WireConfig text file",
               "radifocus_m");
   cli.AddFlag("actions", "FILE|random|wiggle", "action CSV or a built-in policy", "random");
@@ -299,7 +303,7 @@ int main(int argc, char** argv) {
     if (command == "run") return Run(cli);
     if (command == "sweep") return Sweep(cli);
     if (command == "export-vessel") {
-      const gw::sim::VesselSpec spec = gw::sim::LoadVesselSpec(cli.Get("vessel"));
+      const gw::sim::VesselSpec spec = gw::sim::LoadVesselSpec(ReadSetup(cli).vessel);
       std::ofstream json(cli.Get("out"));
       json << gw::sim::VesselToJson(spec);
       json.close();

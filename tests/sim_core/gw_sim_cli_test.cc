@@ -64,12 +64,20 @@ TEST(GwSimCli, SweepTurnsThenPushesAndNamesTheBranchEachAngleLeadsInto) {
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("base_angle_deg,first_branch_entered,final_branch,final_depth_mm,", 0), 0u)
       << line;
+  // base angle -> the branch the tip ends in (the first one entered can differ: on the default
+  // porcine_liver_v2, a tip rising past dextra's flared ostium brushes it from 90 deg).
   std::vector<std::string> rows;
-  while (std::getline(csv, line))
-    rows.push_back(line.substr(0, line.find(',', line.find(',') + 1)));
-  EXPECT_EQ(rows,
-            (std::vector<std::string>{"0,vena_hepatica_sinistra", "90,-",
-                                      "180,vena_hepatica_dextra", "270,vena_hepatica_intermedia"}));
+  while (std::getline(csv, line)) {
+    std::stringstream cells(line);
+    std::string angle, first, final_branch;
+    std::getline(cells, angle, ',');
+    std::getline(cells, first, ',');
+    std::getline(cells, final_branch, ',');
+    rows.push_back(angle + "," + final_branch);
+  }
+  EXPECT_EQ(rows, (std::vector<std::string>{"0,vena_hepatica_sinistra", "90,vena_cava_inferior",
+                                            "180,vena_hepatica_dextra",
+                                            "270,vena_hepatica_intermedia"}));
   EXPECT_FALSE(cv::imread(dir + "/out/sweep.png").empty());
   t::ChildProcess bad({GwSim(), "sweep", "--angle-step-deg", "0", "--out", dir + "/out"},
                       dir + "/log2.txt");
