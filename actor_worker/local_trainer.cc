@@ -81,7 +81,8 @@ void Trainer::Prepare() {
     progress_ = gw::learner::RunProgress::FromCheckpoint(c->progress());
     training_started_ = progress_.training_episodes;
     spdlog::info("resumed at {} updates, {} training episodes, {} env steps",
-                 learner_.counters().updates, progress_.training_episodes, progress_.training_env_steps);
+                 learner_.counters().updates, progress_.training_episodes,
+                 progress_.training_env_steps);
   }
 }
 
@@ -99,7 +100,8 @@ Job Trainer::NextJob() {
     round_.training_episodes = progress_.training_episodes;
     round_done_ = 0;
     round_to_hand_ = o_.learner.evaluation().episodes() - 1;
-    progress_.next_evaluation_at_episode = training_started_ + o_.learner.evaluation().every_training_episodes();
+    progress_.next_evaluation_at_episode =
+        training_started_ + o_.learner.evaluation().every_training_episodes();
     return {true, open_round_};
   }
   ++training_started_;
@@ -109,7 +111,8 @@ Job Trainer::NextJob() {
 void Trainer::RecordEpisode(const Job& job, const Episode& e, const EpisodeSummary& s) {
   std::lock_guard<std::mutex> lock(mutex_);
   const double wall = WallS();
-  const int64_t index = job.evaluation ? ++progress_.evaluation_episodes : ++progress_.training_episodes;
+  const int64_t index =
+      job.evaluation ? ++progress_.evaluation_episodes : ++progress_.training_episodes;
   run_->RecordEpisode(wall, job.evaluation, index, s.outcome, s.steps, e.target_label,
                       e.policy_version, s.rotation_sign_changes);
   if (!job.evaluation) {

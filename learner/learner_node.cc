@@ -285,7 +285,8 @@ void LearnerNode::MaybeOpenRound() {
   open_->round.training_episodes = progress_.training_episodes;
   open_->min_policy_version = NewestVersion();
   open_->unassigned = static_cast<uint32_t>(o_.config.evaluation().episodes());
-  progress_.next_evaluation_at_episode = progress_.training_episodes + o_.config.evaluation().every_training_episodes();
+  progress_.next_evaluation_at_episode =
+      progress_.training_episodes + o_.config.evaluation().every_training_episodes();
   spdlog::info("evaluation round {}: {} episodes over {} live actors (policy version {})",
                open_->round.round, open_->unassigned, actors_.size(), open_->min_policy_version);
 }
@@ -353,9 +354,9 @@ void LearnerNode::PollEvalResults() {
     open_->env_steps += r->steps();
     ++progress_.evaluation_episodes;
     progress_.evaluation_env_steps += r->steps();
-    run_.RecordEpisode(WallS(), true, progress_.evaluation_episodes, static_cast<EpisodeOutcome>(outcome),
-                       static_cast<int>(r->steps()), r->target_branch(),
-                       static_cast<int64_t>(r->policy_version()),
+    run_.RecordEpisode(WallS(), true, progress_.evaluation_episodes,
+                       static_cast<EpisodeOutcome>(outcome), static_cast<int>(r->steps()),
+                       r->target_branch(), static_cast<int64_t>(r->policy_version()),
                        static_cast<int>(r->rotation_sign_changes_per_s() * r->time_s() + 0.5f));
   }
   if (!open_ || open_->round.episodes() < o_.config.evaluation().episodes()) return;

@@ -240,10 +240,10 @@ void RunDirectory::BeginCheckpoint(Learner& learner, const checkpoint::Progress&
       CaptureCheckpoint(learner, progress, include_replay));
   const double capture_s = SecondsSince(t0);
   pending_checkpoint_ =
-      std::async(std::launch::async, [c, dir = dir_, updates = learner.counters().updates,
-                                      keep_last, capture_s] {
-        return StoreCheckpoint(*c, dir, updates, keep_last, capture_s);
-      });
+      std::async(std::launch::async,
+                 [c, dir = dir_, updates = learner.counters().updates, keep_last, capture_s] {
+                   return StoreCheckpoint(*c, dir, updates, keep_last, capture_s);
+                 });
 }
 
 std::filesystem::path RunDirectory::FinishCheckpoint() {

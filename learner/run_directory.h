@@ -86,8 +86,8 @@ class RunDirectory {
   // 200 MB replay does not stall training for seconds. At most one write is in flight: a new
   // one waits for the last. An error of a background write is rethrown by the next call of
   // BeginCheckpoint, FinishCheckpoint or WriteCheckpoint.
-  void BeginCheckpoint(Learner& learner, const checkpoint::Progress& progress,
-                       bool include_replay, int keep_last);
+  void BeginCheckpoint(Learner& learner, const checkpoint::Progress& progress, bool include_replay,
+                       int keep_last);
   // Waits for the background write, if any; returns its file (empty if there was none).
   std::filesystem::path FinishCheckpoint();
   void ExportPolicy(const PolicySnapshot& policy) const;

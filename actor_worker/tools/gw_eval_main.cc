@@ -47,9 +47,9 @@ int Run(const gw::deploy::CommandLine& cli) {
   // The run's own actor config (deploy/cluster.sh records it) unless one is given: a policy
   // trained under one view or vessel is meaningless under another.
   std::string actor_config = cli.Get("actor-config");
-  if (!cli.IsSet("actor-config") && cli.IsSet("run-dir") &&
-      std::filesystem::exists(std::filesystem::path(cli.Get("run-dir")) / "actor_config.pbtxt")) {
-    actor_config = (std::filesystem::path(cli.Get("run-dir")) / "actor_config.pbtxt").string();
+  if (!cli.IsSet("actor-config") && cli.IsSet("run-dir")) {
+    const auto recorded = std::filesystem::path(cli.Get("run-dir")) / "actor_config.pbtxt";
+    if (std::filesystem::exists(recorded)) actor_config = recorded.string();
   }
   spdlog::info("actor config {}", actor_config);
   gw::config::ActorWorkerConfig actor;

@@ -75,9 +75,9 @@ TEST(GwSimCli, SweepTurnsThenPushesAndNamesTheBranchEachAngleLeadsInto) {
     std::getline(cells, final_branch, ',');
     rows.push_back(angle + "," + final_branch);
   }
-  EXPECT_EQ(rows, (std::vector<std::string>{"0,vena_hepatica_sinistra", "90,vena_cava_inferior",
-                                            "180,vena_hepatica_dextra",
-                                            "270,vena_hepatica_intermedia"}));
+  EXPECT_EQ(rows,
+            (std::vector<std::string>{"0,vena_hepatica_sinistra", "90,vena_cava_inferior",
+                                      "180,vena_hepatica_dextra", "270,vena_hepatica_intermedia"}));
   EXPECT_FALSE(cv::imread(dir + "/out/sweep.png").empty());
   t::ChildProcess bad({GwSim(), "sweep", "--angle-step-deg", "0", "--out", dir + "/out"},
                       dir + "/log2.txt");
