@@ -11,12 +11,13 @@
 // z cranial. Units mm. Deterministic: the same parameters (or seed) give the same tree.
 //
 // v1 joins each vein to its parent as a plain union of tubes, so every ostium has a sharp lip on
-// which an angled tip catches and folds (gw-sim sweep: jams 2-12 mm in at ~3 N with the tip aimed
-// at the vein). Real confluences are funnel-shaped; v2 flares each ostium (the `*_flare_*`
-// fields below): the branch keeps its centreline, and its radius is widened by the full flare
-// while the centreline is still inside the parent's lumen, then by a quadratically vanishing
-// amount over the flare length beyond the parent's wall, so the widening meets the nominal taper
-// without a kink. Targets lie on the centrelines, so v1 and v2 share their target sets.
+// which an angled tip can catch and fold (gw-sim sweep: with the tip aimed at vena hepatica
+// intermedia it jams 14 mm in at 2 N). Real confluences are funnel-shaped; v2 flares each ostium
+// (the `*_flare_*` fields below): the branch keeps its centreline, and its radius is widened by
+// the full flare while the centreline is still inside the parent's lumen, then by a
+// quadratically vanishing amount over the flare length beyond the parent's wall, so the
+// widening meets the nominal taper without a kink (the same push runs 44 mm in). Targets lie on
+// the centrelines, so v1 and v2 share their target sets.
 #pragma once
 
 #include <cstdint>

@@ -16,6 +16,41 @@ std::string Where(const BranchSpec& b, size_t point) {
 
 bool Finite(const Vec3& v) { return v.allFinite(); }
 
+// The minimum over [0, 1] of a convex function, by golden-section search (to ~1e-6).
+template <typename F>
+double MinimiseConvex(const F& f) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double lo = 0.0, hi = 1.0;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo), f1 = f(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo), f2 = f(x2);
+    }
+  }
+  return std::min({f(0.0), f(1.0), f1, f2});
+}
+
+// Whether two tapered tubes share a region of lumen: each is the union of the spheres of
+// radius r(t) around a(t) = a + t (b - a), so they overlap where some pair of spheres does,
+// that is where min over (s, t) of |a1(s) - a2(t)| - r1(s) - r2(t) < 0. The norm of an affine
+// map is convex and the radii are linear, so the function is convex in (s, t), and so is its
+// partial minimum over t: two nested one-dimensional searches find the global minimum.
+bool TubesOverlap(const Segment& p, const Segment& q) {
+  auto gap = [&](double s, double t) {
+    const Vec3 ps = p.a_mm + s * (p.b_mm - p.a_mm), qt = q.a_mm + t * (q.b_mm - q.a_mm);
+    return (ps - qt).norm() - (p.ra_mm + s * (p.rb_mm - p.ra_mm)) -
+           (q.ra_mm + t * (q.rb_mm - q.ra_mm));
+  };
+  const double least =
+      MinimiseConvex([&](double s) { return MinimiseConvex([&](double t) { return gap(s, t); }); });
+  return least < 0.0;
+}
+
 }  // namespace
 
 VesselTree::VesselTree(VesselSpec spec) : spec_(std::move(spec)) {
@@ -90,32 +125,44 @@ VesselTree::VesselTree(VesselSpec spec) : spec_(std::move(spec)) {
       segments_.push_back(s);
     }
   }
-  // Junctions: a child's first segment links to the parent segment its first point lies in,
-  // and to that segment's neighbours along the parent (the ostium spans a few of them).
+  // Junctions. Every child must start inside its parent's lumen...
   for (size_t i = 1; i < spec_.branches.size(); ++i) {
     const BranchSpec& b = spec_.branches[i];
     const int parent = parents_[i];
-    LumenQuery best;
-    best.margin_mm = -1e300;
+    double best_margin = -1e300;
     const int first = first_segment_[parent];
     const int count = static_cast<int>(spec_.branches[parent].points_mm.size()) - 1;
     for (int s = first; s < first + count; ++s) {
-      const LumenQuery q = QuerySegment(s, b.points_mm[0]);
-      if (q.margin_mm > best.margin_mm) best = q;
+      best_margin = std::max(best_margin, QuerySegment(s, b.points_mm[0]).margin_mm);
     }
-    if (best.margin_mm <= 0) {
-      throw VesselError("branch '" + b.name + "' starts " + std::to_string(-best.margin_mm) +
-                        " mm outside its parent '" + b.parent + "': a child's first point must "
+    if (best_margin <= 0) {
+      throw VesselError("branch '" + b.name + "' starts " + std::to_string(-best_margin) +
+                        " mm outside its parent '" + b.parent +
+                        "': a child's first point must "
                         "lie inside the parent's lumen");
     }
-    const int child_first = first_segment_[i];
-    std::vector<int> ostium = {best.segment};
-    for (int n : segments_[best.segment].neighbours) {
-      if (segments_[n].branch == parent) ostium.push_back(n);
-    }
-    for (int s : ostium) {
-      segments_[s].neighbours.push_back(child_first);
-      segments_[child_first].neighbours.push_back(s);
+  }
+  // ... and two tubes of different branches are neighbours wherever they overlap: the region
+  // they share is lumen, so a wire node may pass from one to the other there. Linking only
+  // the child's first segment to the parent segments around its start is not enough: a vein
+  // leaving at a shallow angle overlaps its parent for 20 mm and more, and a node tracked in
+  // the parent there would meet the parent's wall inside the vein's lumen, a wall that does
+  // not exist (porcine_liver: vena hepatica intermedia, 30 deg off the IVC, stopped every
+  // wire 23.6 mm in, where it leaves the IVC).
+  for (Segment& seg : segments_) {
+    seg.centre_mm = 0.5 * (seg.a_mm + seg.b_mm);
+    seg.bound_mm = 0.5 * (seg.b_mm - seg.a_mm).norm() + std::max(seg.ra_mm, seg.rb_mm);
+  }
+  for (size_t s = 0; s < segments_.size(); ++s) {
+    for (size_t t = s + 1; t < segments_.size(); ++t) {
+      const Segment &p = segments_[s], &q = segments_[t];
+      if (p.branch == q.branch || (p.centre_mm - q.centre_mm).norm() >= p.bound_mm + q.bound_mm) {
+        continue;
+      }
+      if (TubesOverlap(p, q)) {
+        segments_[s].neighbours.push_back(static_cast<int>(t));
+        segments_[t].neighbours.push_back(static_cast<int>(s));
+      }
     }
   }
 
@@ -128,6 +175,11 @@ VesselTree::VesselTree(VesselSpec spec) : spec_(std::move(spec)) {
     near.erase(std::unique(near.begin(), near.end()), near.end());
     const int self = static_cast<int>(&seg - segments_.data());
     near.erase(std::remove(near.begin(), near.end(), self), near.end());
+    // Closest first: a query then finds a good margin early and skips more of the rest.
+    std::stable_sort(near.begin(), near.end(), [&](int a, int b) {
+      return (segments_[a].centre_mm - seg.centre_mm).squaredNorm() <
+             (segments_[b].centre_mm - seg.centre_mm).squaredNorm();
+    });
     seg.near = std::move(near);
   }
 
@@ -179,9 +231,16 @@ LumenQuery VesselTree::QuerySegment(int segment, const Vec3& p) const {
   return q;
 }
 
+bool VesselTree::CannotBeat(int segment, const Vec3& p, double margin_mm) const {
+  const Segment& s = segments_[segment];
+  const double slack_mm = s.bound_mm - margin_mm;
+  return slack_mm <= 0 || (p - s.centre_mm).squaredNorm() >= slack_mm * slack_mm;
+}
+
 LumenQuery VesselTree::QueryNear(int segment, const Vec3& p) const {
   LumenQuery best = QuerySegment(segment, p);
   for (int n : segments_[segment].near) {
+    if (CannotBeat(n, p, best.margin_mm)) continue;
     const LumenQuery q = QuerySegment(n, p);
     if (q.margin_mm > best.margin_mm) best = q;
   }
@@ -201,6 +260,7 @@ LumenQuery VesselTree::QueryGlobal(const Vec3& p) const {
   LumenQuery best;
   best.margin_mm = -1e300;
   for (int s = 0; s < static_cast<int>(segments_.size()); ++s) {
+    if (best.segment >= 0 && CannotBeat(s, p, best.margin_mm)) continue;
     const LumenQuery q = QuerySegment(s, p);
     if (q.margin_mm > best.margin_mm) best = q;
   }

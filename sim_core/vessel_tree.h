@@ -7,9 +7,9 @@
 //    the parent's lumen; the insertion point lies inside its branch's lumen.
 // Geometry queries work on segments (consecutive point pairs, capsules with linearly varying
 // radius). Each segment knows its topological neighbours (previous/next in its branch, and
-// across a junction the parent segment a child starts in), so a wire node can be restricted
-// to segments near its last one: it can never tunnel into a neighbouring vessel, and the
-// branch holding it comes for free. Units: mm.
+// every segment of another branch whose tube overlaps its own: where two vessels share lumen),
+// so a wire node can be restricted to segments near its last one: it can never tunnel through
+// a wall into a neighbouring vessel, and the branch holding it comes for free. Units: mm.
 #pragma once
 
 #include <Eigen/Core>
@@ -52,11 +52,16 @@ struct Segment {
   int index = -1;  // segment index inside its branch
   Vec3 a_mm, b_mm;
   double ra_mm = 0, rb_mm = 0;
-  std::vector<int> neighbours;  // topologically adjacent segments (excluding itself)
+  std::vector<int> neighbours;  // adjacent along its branch, or overlapping (excluding itself)
   // Segments within two hops (excluding itself): what a wire node is tested against. One hop
   // is not enough at a junction, where the parent's rounded end would hide the child's lumen
   // beyond the child's first (short) segment and trap the wire.
   std::vector<int> near;
+  // A bounding sphere: no point farther than bound_mm from centre_mm lies inside this tube,
+  // and a point at distance d has a margin of at most bound_mm - d. Lets a query skip tubes
+  // that cannot beat the best margin found so far.
+  Vec3 centre_mm = Vec3::Zero();
+  double bound_mm = 0;
 };
 
 // Where a point sits relative to one segment's tube.
@@ -103,6 +108,9 @@ class VesselTree {
   Vec3 PointAlong(int branch, double s_mm) const;
 
  private:
+  // True if no point of the segment's tube can have a margin above margin_mm at p.
+  bool CannotBeat(int segment, const Vec3& p_mm, double margin_mm) const;
+
   VesselSpec spec_;
   std::vector<int> parents_;
   std::vector<int> first_segment_;

@@ -1,7 +1,7 @@
-// The liver's ostia under the simplest manoeuvre (turn the base, push straight on). v1 joins
-// each vein to the IVC as a union of tubes: with the tip aimed at vena hepatica dextra the
-// angled tip hooks the ostium's lip and folds, 2-10 mm in, at about 3 N (gw-sim sweep). v2
-// flares the ostia (porcine_liver.h) and the same push must run deep into the vein.
+// The liver's ostia under the simplest manoeuvre (turn the base, push straight on): each vein
+// must be entered and run deep into with the tip aimed at it, at a sliding contact force.
+// Vena hepatica intermedia leaves the IVC only 30 deg off its axis and overlaps it for 23 mm;
+// v1's sharp ostium still catches the tip there, v2's flared one (porcine_liver.h) does not.
 #include <gtest/gtest.h>
 
 #include "sim_core/porcine_liver.h"
@@ -34,11 +34,23 @@ TEST(LiverOstia, APushAimedAtDextraRunsDeepThroughV2sFlaredOstium) {
   }
 }
 
-TEST(LiverOstia, TheSamePushJamsAtV1sSharpOstium) {
+// Intermedia leaves the IVC at azimuth 80 deg, so base angles around 280 deg aim at it.
+TEST(LiverOstia, APushAimedAtIntermediaRunsPastWhereItLeavesTheIvc) {
+  const VesselTree v2(PorcineLiverV2());
+  const int intermedia = v2.BranchIndex("vena_hepatica_intermedia");
+  for (double angle_deg : {255.0, 270.0, 285.0}) {
+    const TurnThenPushResult r = PushFrom(v2, angle_deg);
+    EXPECT_EQ(r.final_branch, intermedia) << angle_deg << " deg";
+    EXPECT_GT(r.final_depth_mm, 40.0) << angle_deg << " deg";
+    EXPECT_LT(r.max_contact_force_n, 0.5) << angle_deg << " deg";
+  }
+}
+
+TEST(LiverOstia, V1sSharpIntermediaOstiumCatchesTheTip) {
   const VesselTree v1(PorcineLiverV1());
-  const TurnThenPushResult r = PushFrom(v1, 180.0);
-  EXPECT_EQ(r.final_branch, v1.BranchIndex("vena_hepatica_dextra"));
-  EXPECT_LT(r.final_depth_mm, 15.0);
+  const TurnThenPushResult r = PushFrom(v1, 270.0);
+  EXPECT_EQ(r.final_branch, v1.BranchIndex("vena_hepatica_intermedia"));
+  EXPECT_LT(r.final_depth_mm, 20.0);
   EXPECT_GT(r.max_contact_force_n, 1.0);
 }
 

@@ -1,13 +1,15 @@
 // Vessel geometry: the built-in liver model's anatomy, its determinism, the generator, the
 // JSON format round trip, and the errors a bad file meets.
+#include "sim_core/vessel_tree.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
 #include "sim_core/porcine_liver.h"
 #include "sim_core/vessel_file.h"
-#include "sim_core/vessel_tree.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {
@@ -196,6 +198,70 @@ TEST(VesselFile, BadFilesMeetClearErrors) {
   EXPECT_EQ(ErrorOf(Edit(kValid, "[20, 0, 50, 2]]}", "[20, 0, 50, 2]]")).rfind("tree.json:8:", 0),
             0u)
       << ErrorOf(Edit(kValid, "[20, 0, 50, 2]]}", "[20, 0, 50, 2]]"));
+}
+
+// The least gap between two tubes (union-of-spheres capsules), by brute force on a grid: an
+// independent check of the constructor's convex search.
+double LeastGapByGrid(const Segment& p, const Segment& q) {
+  double least = 1e300;
+  for (int i = 0; i <= 200; ++i) {
+    for (int j = 0; j <= 200; ++j) {
+      const double s = i / 200.0, t = j / 200.0;
+      const Vec3 ps = p.a_mm + s * (p.b_mm - p.a_mm), qt = q.a_mm + t * (q.b_mm - q.a_mm);
+      least = std::min(least, (ps - qt).norm() - (p.ra_mm + s * (p.rb_mm - p.ra_mm)) -
+                                  (q.ra_mm + t * (q.rb_mm - q.ra_mm)));
+    }
+  }
+  return least;
+}
+
+TEST(VesselTree, TubesOfTwoBranchesAreNeighboursExactlyWhereTheyOverlap) {
+  // A branch 15 deg off its parent overlaps it for ~35 mm; one at 80 deg for a few mm.
+  for (const VesselSpec& spec :
+       {testing::SideBranch(15, 8, 5), testing::SideBranch(80, 4, 2), PorcineLiverV2()}) {
+    const VesselTree tree(spec);
+    int linked = 0;
+    const auto& segments = tree.segments();
+    for (size_t a = 0; a < segments.size(); ++a) {
+      for (size_t b = a + 1; b < segments.size(); ++b) {
+        if (segments[a].branch == segments[b].branch) continue;
+        const double centre_mm =
+            (segments[a].a_mm + segments[a].b_mm - segments[b].a_mm - segments[b].b_mm).norm() / 2;
+        if (centre_mm > 30) continue;  // far apart: cannot overlap in these trees
+        const double gap_mm = LeastGapByGrid(segments[a], segments[b]);
+        if (std::abs(gap_mm) < 1e-3) continue;  // touching: either answer is right
+        const auto& n = segments[a].neighbours;
+        const bool neighbours = std::find(n.begin(), n.end(), static_cast<int>(b)) != n.end();
+        EXPECT_EQ(neighbours, gap_mm < 0)
+            << spec.name << ": segments " << a << " and " << b << ", least gap " << gap_mm;
+        linked += neighbours;
+      }
+    }
+    EXPECT_GT(linked, 0) << spec.name;
+  }
+}
+
+TEST(VesselTree, ANodeTrackedInTheParentSeesAShallowBranchsLumenAllAlongTheirOverlap) {
+  // Coming up the trunk, a node stays tracked in the trunk's segments. Where the branch runs
+  // inside or alongside the trunk the lumen near that node must be the whole union: the
+  // trunk's wall must not stand inside the branch (a wall that does not exist, which used
+  // to stop every wire in the liver's vena hepatica intermedia where it left the IVC).
+  const VesselTree tree(testing::SideBranch(15, 8, 5));
+  const int side = tree.BranchIndex("side");
+  int outside_trunk = 0;
+  for (double s_mm = 0; s_mm <= tree.BranchLength(side); s_mm += 0.5) {
+    const Vec3 p = tree.PointAlong(side, s_mm) + Vec3(-2.5, 0, 0);  // towards the trunk's axis
+    const LumenQuery global = tree.QueryGlobal(p);
+    ASSERT_GT(global.margin_mm, 0) << s_mm;
+    const int trunk_segment = tree.Track(tree.insertion_segment(), Vec3(0, 0, p.z()), 100).segment;
+    ASSERT_EQ(tree.segments()[trunk_segment].branch, 0);
+    if (tree.QuerySegment(trunk_segment, p).margin_mm >= global.margin_mm) continue;
+    ++outside_trunk;
+    const LumenQuery near = tree.QueryNear(trunk_segment, p);
+    EXPECT_DOUBLE_EQ(near.margin_mm, global.margin_mm) << "s = " << s_mm << " mm";
+    EXPECT_EQ(tree.segments()[near.segment].branch, side) << "s = " << s_mm << " mm";
+  }
+  EXPECT_GT(outside_trunk, 10);  // the branch's lumen really extends the trunk's there
 }
 
 TEST(VesselTree, TrackingFollowsTopologyAndNeverJumpsToAnUnconnectedVessel) {
