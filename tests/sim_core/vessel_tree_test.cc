@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -262,6 +263,57 @@ TEST(VesselTree, ANodeTrackedInTheParentSeesAShallowBranchsLumenAllAlongTheirOve
     EXPECT_EQ(tree.segments()[near.segment].branch, side) << "s = " << s_mm << " mm";
   }
   EXPECT_GT(outside_trunk, 10);  // the branch's lumen really extends the trunk's there
+}
+
+// The points a node passes on its way from the insertion to the end of `branch`: up each
+// branch of the route to where the next one starts, then into it; every 0.25 mm, `offset`
+// (a fraction of the radius) off the centreline towards angle `angle_rad` around it.
+std::vector<Vec3> RoutePath(const VesselTree& tree, int branch, double offset, double angle_rad) {
+  std::vector<int> route;
+  for (int b = branch; b >= 0; b = tree.parent_of(b)) route.insert(route.begin(), b);
+  std::vector<Vec3> path;
+  for (size_t i = 0; i < route.size(); ++i) {
+    const int b = route[i];
+    double from_mm =
+        i == 0 ? (tree.insertion().point_mm - tree.branches()[b].points_mm[0]).norm() : 0.0;
+    double to_mm = tree.BranchLength(b), closest_mm = 1e300;
+    if (i + 1 < route.size()) {
+      const Vec3& next_start = tree.branches()[route[i + 1]].points_mm[0];
+      for (double s = 0; s <= tree.BranchLength(b); s += 0.25) {
+        const double d = (tree.PointAlong(b, s) - next_start).norm();
+        if (d < closest_mm) closest_mm = d, to_mm = s;
+      }
+    }
+    for (double s = from_mm; s <= to_mm; s += 0.25) {
+      const Vec3 c = tree.PointAlong(b, s);
+      const Vec3 t = (tree.PointAlong(b, s + 0.5) - tree.PointAlong(b, s - 0.5)).normalized();
+      const Vec3 u = t.unitOrthogonal(), w = t.cross(u);
+      const double r = tree.QueryGlobal(c).radius_mm;
+      path.push_back(c + offset * r * (std::cos(angle_rad) * u + std::sin(angle_rad) * w));
+    }
+  }
+  return path;
+}
+
+TEST(VesselTree, AlongEveryRouteOfTheLiverANodeSeesTheWholeLumen) {
+  // A node tracked from the insertion along any route must meet no wall the union of tubes
+  // does not have: its QueryNear margin is the global one everywhere on the way.
+  const VesselTree liver(PorcineLiverV2());
+  for (size_t b = 1; b < liver.branches().size(); ++b) {
+    double worst_hidden_mm = 0;
+    for (int k = 0; k < 4; ++k) {
+      for (double offset : {0.0, 0.5, 0.85}) {
+        int segment = liver.insertion_segment();
+        for (const Vec3& p : RoutePath(liver, static_cast<int>(b), offset, k * kPi / 2)) {
+          const LumenQuery tracked = liver.Track(segment, p);
+          segment = tracked.segment;
+          worst_hidden_mm =
+              std::max(worst_hidden_mm, liver.QueryGlobal(p).margin_mm - tracked.margin_mm);
+        }
+      }
+    }
+    EXPECT_LT(worst_hidden_mm, 1e-9) << liver.branches()[b].name;
+  }
 }
 
 TEST(VesselTree, TrackingFollowsTopologyAndNeverJumpsToAnUnconnectedVessel) {
