@@ -16,6 +16,7 @@ add_library(sim_core STATIC
   scene_picture.cc
   sim_config.cc
   simulator.cc
+  steer_to_branch.cc
   tracking.cc
   turn_then_push.cc
   vessel_file.cc

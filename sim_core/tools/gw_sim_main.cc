@@ -4,6 +4,7 @@
 //              --wire radifocus_m|steve_parity|FILE.pbtxt
 //              --actions FILE.csv|random|wiggle --steps N --seed S --out DIR [--video]
 //   gw-sim sweep --vessel ... --wire ... [--angle-step-deg 15] [--push-mm 60] --out DIR
+//   gw-sim reach --vessel ... --wire ... [--branch NAME] [--max-steps 600] --out DIR
 //   gw-sim export-vessel --vessel porcine_liver_v2 --out FILE.json
 //
 // `run` writes DIR/steps.csv (one row per control step), DIR/wire.png (the vessel tree with
@@ -11,7 +12,10 @@
 // (synthetic fluoroscopy, 7.5 frames/s). Action CSV: header rotation_rad_s,translation_mm_s,
 // one row per control step. `sweep` turns the base at the insertion to each angle in turn and
 // pushes straight on (DIR/sweep.csv, DIR/sweep.png): which base angle leads into which branch,
-// and how far a plain push gets. Exit codes: 0 done, 1 simulation or file error, 2 usage error.
+// and how far a plain push gets. `reach` steers the tip into each navigable branch with a
+// controller that knows the 3-D shape (sim_core/steer_to_branch.h; DIR/reach.csv, DIR/reach.png):
+// how deep each branch can be reached, a lower bound. Exit codes: 0 done, 1 simulation or file
+// error, 2 usage error.
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -31,6 +35,7 @@
 #include "sim_core/scene_picture.h"
 #include "sim_core/sim_config.h"
 #include "sim_core/simulator.h"
+#include "sim_core/steer_to_branch.h"
 #include "sim_core/turn_then_push.h"
 #include "sim_core/vessel_file.h"
 #include "sim_core/wire_model.h"
@@ -269,11 +274,74 @@ int Sweep(const gw::deploy::CommandLine& cli) {
   return 0;
 }
 
+// reach: the steering probe for every navigable branch (or --branch), one fresh simulator each.
+int Reach(const gw::deploy::CommandLine& cli) {
+  const Setup setup = ReadSetup(cli);
+  const gw::sim::VesselTree vessel = gw::sim::LoadVessel(setup.vessel);
+  const int max_steps = static_cast<int>(cli.GetInt("max-steps", 1, 100000));
+  std::vector<int> branches;
+  if (cli.IsSet("branch")) {
+    const int b = vessel.BranchIndex(cli.Get("branch"));
+    if (b < 0) {
+      throw UsageError("--branch '" + cli.Get("branch") + "' is not a branch of " + vessel.name());
+    }
+    branches.push_back(b);
+  } else {
+    for (int b = 0; b < static_cast<int>(vessel.branches().size()); ++b) {
+      if (vessel.branches()[b].navigable) branches.push_back(b);
+    }
+  }
+  const std::filesystem::path out = cli.Get("out");
+  std::ofstream csv = CreateOutput(out, "reach.csv");
+  csv << "branch,parent,length_mm,entered,deepest_mm,reached_end,steps,max_contact_force_n\n";
+  std::printf(
+      "the tip steered into each branch by a probe that knows the wire's 3-D shape and "
+      "the centrelines,\nat most %d control steps each: what it reaches can be reached, "
+      "what it misses may still be\n",
+      max_steps);
+  std::printf("%-28s %-26s %8s %8s %9s %4s %6s %9s\n", "branch", "parent", "length", "entered",
+              "deepest", "end", "steps", "max force");
+  std::vector<gw::sim::ScenePath> paths;
+  int status = 0;
+  for (int b : branches) {
+    const std::string& name = vessel.branches()[b].name;
+    const int parent = vessel.parent_of(b);
+    const std::string parent_name = parent < 0 ? "-" : vessel.branches()[parent].name;
+    gw::sim::Simulator sim(setup.sim, vessel, setup.period_s, setup.limits);
+    try {
+      const gw::sim::SteerToBranchResult r = gw::sim::SteerToBranch(sim, b, max_steps);
+      csv << name << ',' << parent_name << ',' << r.branch_length_mm << ',' << (r.entered ? 1 : 0)
+          << ',' << r.deepest_mm << ',' << (r.reached_end ? 1 : 0) << ',' << r.steps << ','
+          << r.max_contact_force_n << '\n';
+      std::printf("%-28s %-26s %5.1f mm %8s %6.1f mm %4s %6d %7.2f N\n", name.c_str(),
+                  parent_name.c_str(), r.branch_length_mm, r.entered ? "yes" : "no", r.deepest_mm,
+                  r.reached_end ? "yes" : "no", r.steps, r.max_contact_force_n);
+      std::fflush(stdout);
+      // Green: to the end; orange: entered; red: never entered.
+      const cv::Scalar colour = r.reached_end ? cv::Scalar(40, 160, 40)
+                                : r.entered   ? cv::Scalar(0, 140, 255)
+                                              : cv::Scalar(40, 40, 220);
+      paths.push_back({r.tip_path_mm, colour, 1});
+    } catch (const gw::sim::SimulationError& e) {
+      spdlog::error("{}: {}", name, e.what());
+      csv << name << ',' << parent_name << ",simulation error,,,,,\n";
+      status = 1;
+    }
+  }
+  const cv::Mat picture = gw::sim::DrawScene(
+      vessel, {}, paths, {},
+      vessel.name() + ", " + setup.sim.wire().name() +
+          ": steered tip paths (green: to the end, orange: entered, red: not entered)");
+  WritePicture(out, "reach.png", picture);
+  spdlog::info("wrote {}", out.string());
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
-  cli.AllowPositional("run | sweep | export-vessel");
+  cli.AllowPositional("run | sweep | reach | export-vessel");
   cli.AddFlag("vessel", "NAME|FILE",
               "porcine_liver_v1, porcine_liver_v2 or a centreline JSON file (default: the "
               "config's task.vessel)",
@@ -283,10 +351,12 @@ int main(int argc, char** argv) {
   cli.AddFlag("actions", "FILE|random|wiggle", "action CSV or a built-in policy", "random");
   cli.AddFlag("steps", "N", "control steps (default: all rows of an action CSV)", "300");
   cli.AddFlag("seed", "S", "seed of the random policy", "1");
-  cli.AddFlag("out", "DIR|FILE", "output folder (run, sweep) or JSON file (export-vessel)",
+  cli.AddFlag("out", "DIR|FILE", "output folder (run, sweep, reach) or JSON file (export-vessel)",
               "gw-sim-out");
   cli.AddFlag("angle-step-deg", "DEG", "sweep: base angles every DEG degrees", "15");
   cli.AddFlag("push-mm", "MM", "sweep: how far to push after turning", "60");
+  cli.AddFlag("branch", "NAME", "reach: only this branch (default: every navigable one)", "");
+  cli.AddFlag("max-steps", "N", "reach: control steps per branch at most", "600");
   cli.AddSwitch("video", "also write a synthetic fluoroscopy video, DIR/fluoro.avi");
   cli.AddFlag("config", "FILE", "actor config whose task and sim blocks are used",
               gw::deploy::DefaultConfigPath("actor_worker"));
@@ -298,10 +368,11 @@ int main(int argc, char** argv) {
     }
     gw::deploy::InitLogging("gw-sim", -1, cli.Get("log-level"));
     if (cli.positional().size() != 1)
-      throw UsageError("expected 'run', 'sweep' or 'export-vessel'");
+      throw UsageError("expected 'run', 'sweep', 'reach' or 'export-vessel'");
     const std::string command = cli.positional()[0];
     if (command == "run") return Run(cli);
     if (command == "sweep") return Sweep(cli);
+    if (command == "reach") return Reach(cli);
     if (command == "export-vessel") {
       const gw::sim::VesselSpec spec = gw::sim::LoadVesselSpec(ReadSetup(cli).vessel);
       std::ofstream json(cli.Get("out"));

@@ -88,6 +88,37 @@ TEST(GwSimCli, SweepTurnsThenPushesAndNamesTheBranchEachAngleLeadsInto) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(GwSimCli, ReachSteersIntoABranchAndRefusesOneThatDoesNotExist) {
+  const std::string dir = t::MakeTempDir("gw_sim_cli");
+  t::ChildProcess run({GwSim(), "reach", "--branch", "vena_hepatica_intermedia", "--out",
+                       dir + "/out", "--log-level", "warn"},
+                      dir + "/log.txt");
+  ASSERT_EQ(run.WaitExit(120s), 0) << run.Output();
+  std::ifstream csv(dir + "/out/reach.csv");
+  std::string header, row, extra;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "branch,parent,length_mm,entered,deepest_mm,reached_end,steps,max_contact_force_n");
+  ASSERT_TRUE(std::getline(csv, row));
+  EXPECT_FALSE(std::getline(csv, extra)) << "only the branch asked for";
+  std::stringstream cells(row);
+  std::vector<std::string> field(8);
+  for (auto& f : field) std::getline(cells, f, ',');
+  EXPECT_EQ(field[0], "vena_hepatica_intermedia");
+  EXPECT_EQ(field[1], "vena_cava_inferior");
+  EXPECT_EQ(field[3], "1");
+  EXPECT_GT(std::stod(field[4]), 60.0) << row;  // of 70 mm
+  EXPECT_EQ(field[5], "1");
+  EXPECT_FALSE(cv::imread(dir + "/out/reach.png").empty());
+  t::ChildProcess bad({GwSim(), "reach", "--branch", "vena_hepatica_media", "--out", dir + "/out"},
+                      dir + "/log2.txt");
+  EXPECT_EQ(bad.WaitExit(60s), 2);
+  EXPECT_NE(bad.Output().find("--branch 'vena_hepatica_media' is not a branch of porcine_liver_v2"),
+            std::string::npos)
+      << bad.Output();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(GwSimCli, BadActionFileNamesTheLine) {
   const std::string dir = t::MakeTempDir("gw_sim_cli");
   std::ofstream(dir + "/actions.csv") << "rotation_rad_s,translation_mm_s\n0.5,1\n1.0;2\n";

@@ -1,0 +1,56 @@
+// The steering probe (sim_core/steer_to_branch.h): it must reach the end of branches a wire can
+// reach, here both children of a Y and the liver's three hepatic veins, and must not report a
+// branch the wire cannot enter as reached.
+#include "sim_core/steer_to_branch.h"
+
+#include <gtest/gtest.h>
+
+#include "sim_core/porcine_liver.h"
+#include "tests/sim_core/sim_fixtures.h"
+
+namespace gw::sim {
+namespace {
+
+constexpr int kMaxSteps = 600;
+
+SteerToBranchResult Steer(const VesselTree& vessel, const std::string& branch) {
+  Simulator sim(testing::DefaultSimConfig(), vessel, 1.0 / 7.5);
+  return SteerToBranch(sim, vessel.BranchIndex(branch), kMaxSteps);
+}
+
+TEST(SteerToBranch, ReachesTheEndOfBothChildrenOfAY) {
+  const VesselTree y(testing::YBifurcation());
+  for (const char* child : {"left", "right"}) {
+    const SteerToBranchResult r = Steer(y, child);
+    EXPECT_TRUE(r.entered) << child;
+    EXPECT_TRUE(r.reached_end) << child << ": " << r.deepest_mm << " of " << r.branch_length_mm;
+    EXPECT_GT(r.deepest_mm, r.branch_length_mm - 5.0) << child;
+    EXPECT_LT(r.steps, kMaxSteps) << child;
+    EXPECT_EQ(r.tip_path_mm.size(), static_cast<size_t>(r.steps)) << child;
+  }
+}
+
+TEST(SteerToBranch, ReachesTheEndOfEachHepaticVeinOfTheLiver) {
+  // Vena hepatica intermedia runs 30 deg off the IVC: this also checks that no wall stands
+  // where the IVC and the vein share their lumen.
+  const VesselTree liver(PorcineLiverV2());
+  for (const char* vein :
+       {"vena_hepatica_dextra", "vena_hepatica_intermedia", "vena_hepatica_sinistra"}) {
+    const SteerToBranchResult r = Steer(liver, vein);
+    EXPECT_TRUE(r.reached_end) << vein << ": " << r.deepest_mm << " of " << r.branch_length_mm;
+    EXPECT_LT(r.max_contact_force_n, 0.5) << vein;
+  }
+}
+
+TEST(SteerToBranch, DoesNotReachABranchNarrowerThanTheWire) {
+  // A side branch of 0.2 mm radius: the wire's contact radius (0.3 mm) cannot fit.
+  VesselSpec spec = testing::SideBranch(45, 4, 0.2);
+  const VesselTree vessel(spec);
+  const SteerToBranchResult r = Steer(vessel, "side");
+  EXPECT_FALSE(r.reached_end);
+  EXPECT_LT(r.deepest_mm, 5.0);
+  EXPECT_EQ(r.steps, kMaxSteps);
+}
+
+}  // namespace
+}  // namespace gw::sim
