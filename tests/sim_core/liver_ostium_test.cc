@@ -4,6 +4,9 @@
 // v1's sharp ostium still catches the tip there, v2's flared one (porcine_liver.h) does not.
 #include <gtest/gtest.h>
 
+#include <initializer_list>
+#include <string>
+
 #include "sim_core/porcine_liver.h"
 #include "sim_core/simulator.h"
 #include "sim_core/turn_then_push.h"
@@ -21,29 +24,27 @@ TurnThenPushResult PushFrom(const VesselTree& liver, double base_angle_deg) {
   return TurnThenPush(sim, base_angle_deg * kPi / 180.0, kPushMm, kPushSpeedMmS);
 }
 
+// Pushes from each base angle must end deeper than depth_mm in `vein`, sliding along the wall
+// (a contact force below 0.5 N), not jammed against a lip.
+void ExpectGlidesIn(const VesselTree& liver, const std::string& vein,
+                    std::initializer_list<double> angles_deg, double depth_mm) {
+  for (double angle_deg : angles_deg) {
+    const TurnThenPushResult r = PushFrom(liver, angle_deg);
+    EXPECT_EQ(r.final_branch, liver.BranchIndex(vein)) << vein << ", " << angle_deg << " deg";
+    EXPECT_GT(r.final_depth_mm, depth_mm) << vein << ", " << angle_deg << " deg";
+    EXPECT_LT(r.max_contact_force_n, 0.5) << vein << ", " << angle_deg << " deg";
+  }
+}
+
 // A base angle a points the angled tip at azimuth -a; dextra leaves the IVC at azimuth 180.
 TEST(LiverOstia, APushAimedAtDextraRunsDeepThroughV2sFlaredOstium) {
-  const VesselTree v2(PorcineLiverV2());
-  const int dextra = v2.BranchIndex("vena_hepatica_dextra");
-  for (double angle_deg : {150.0, 180.0, 210.0}) {
-    const TurnThenPushResult r = PushFrom(v2, angle_deg);
-    EXPECT_EQ(r.final_branch, dextra) << angle_deg << " deg";
-    EXPECT_GT(r.final_depth_mm, 30.0) << angle_deg << " deg";
-    // Sliding along the wall, not jammed against a lip.
-    EXPECT_LT(r.max_contact_force_n, 0.5) << angle_deg << " deg";
-  }
+  ExpectGlidesIn(VesselTree(PorcineLiverV2()), "vena_hepatica_dextra", {150.0, 180.0, 210.0}, 30.0);
 }
 
 // Intermedia leaves the IVC at azimuth 80 deg, so base angles around 280 deg aim at it.
 TEST(LiverOstia, APushAimedAtIntermediaRunsPastWhereItLeavesTheIvc) {
-  const VesselTree v2(PorcineLiverV2());
-  const int intermedia = v2.BranchIndex("vena_hepatica_intermedia");
-  for (double angle_deg : {255.0, 270.0, 285.0}) {
-    const TurnThenPushResult r = PushFrom(v2, angle_deg);
-    EXPECT_EQ(r.final_branch, intermedia) << angle_deg << " deg";
-    EXPECT_GT(r.final_depth_mm, 40.0) << angle_deg << " deg";
-    EXPECT_LT(r.max_contact_force_n, 0.5) << angle_deg << " deg";
-  }
+  ExpectGlidesIn(VesselTree(PorcineLiverV2()), "vena_hepatica_intermedia", {255.0, 270.0, 285.0},
+                 40.0);
 }
 
 TEST(LiverOstia, V1sSharpIntermediaOstiumCatchesTheTip) {
