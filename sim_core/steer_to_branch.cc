@@ -138,4 +138,19 @@ SteerToBranchResult SteerToBranch(Simulator& sim, int branch, int max_steps) {
   return result;
 }
 
+double CentrelineShareWithin(const VesselTree& vessel, int branch,
+                             const std::vector<Vec3>& points_mm, double radius_mm) {
+  constexpr double kSampleMm = 0.5;
+  const double length_mm = vessel.BranchLength(branch);
+  const int samples = std::max(1, static_cast<int>(std::lround(length_mm / kSampleMm)));
+  int within = 0;
+  for (int k = 0; k < samples; ++k) {
+    const Vec3 target = vessel.PointAlong(branch, (k + 0.5) * length_mm / samples);
+    within += std::any_of(points_mm.begin(), points_mm.end(), [&](const Vec3& p) {
+      return (p - target).squaredNorm() < radius_mm * radius_mm;
+    });
+  }
+  return static_cast<double>(within) / samples;
+}
+
 }  // namespace gw::sim

@@ -34,4 +34,10 @@ struct SteerToBranchResult {
 // and stops at the end of the branch. Throws SimulationError as Step does.
 SteerToBranchResult SteerToBranch(Simulator& sim, int branch, int max_steps);
 
+// The share of `branch`'s centreline (by arc length, sampled every 0.5 mm) within radius_mm of
+// at least one of `points_mm`: with the tip positions the probe reached and the task's success
+// radius, the share of that branch's targets (drawn uniformly along it) a policy can reach.
+double CentrelineShareWithin(const VesselTree& vessel, int branch,
+                             const std::vector<Vec3>& points_mm, double radius_mm);
+
 }  // namespace gw::sim

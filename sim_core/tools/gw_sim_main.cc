@@ -14,7 +14,8 @@
 // pushes straight on (DIR/sweep.csv, DIR/sweep.png): which base angle leads into which branch,
 // and how far a plain push gets. `reach` steers the tip into each navigable branch with a
 // controller that knows the 3-D shape (sim_core/steer_to_branch.h; DIR/reach.csv, DIR/reach.png):
-// how deep each branch can be reached, a lower bound. Exit codes: 0 done, 1 simulation or file
+// how deep each branch can be reached, and the share of targets within the success radius of a
+// tip position it reached: lower bounds. Exit codes: 0 done, 1 simulation or file
 // error, 2 usage error.
 #include <spdlog/spdlog.h>
 
@@ -328,6 +329,23 @@ int Reach(const gw::deploy::CommandLine& cli) {
       status = 1;
     }
   }
+  // Which targets lie within the success radius of a tip position some run reached, by branch
+  // and over the task's target distribution (branches weighted by their length).
+  std::vector<Eigen::Vector3d> reached;
+  for (const auto& path : paths) {
+    reached.insert(reached.end(), path.points_mm.begin(), path.points_mm.end());
+  }
+  const double radius_mm = setup.actor.task().success_radius_mm();
+  std::printf("\ntargets within %.0f mm (the success radius) of a tip position reached above\n",
+              radius_mm);
+  double weighted = 0, total_mm = 0;
+  for (int b : branches) {
+    const double share = gw::sim::CentrelineShareWithin(vessel, b, reached, radius_mm);
+    std::printf("%-28s %5.1f %%\n", vessel.branches()[b].name.c_str(), 100 * share);
+    weighted += share * vessel.BranchLength(b);
+    total_mm += vessel.BranchLength(b);
+  }
+  std::printf("%-28s %5.1f %%\n", "all (by length)", 100 * weighted / total_mm);
   const cv::Mat picture = gw::sim::DrawScene(
       vessel, {}, paths, {},
       vessel.name() + ", " + setup.sim.wire().name() +

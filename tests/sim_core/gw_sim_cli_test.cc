@@ -110,6 +110,11 @@ TEST(GwSimCli, ReachSteersIntoABranchAndRefusesOneThatDoesNotExist) {
   EXPECT_GT(std::stod(field[4]), 60.0) << row;  // of 70 mm
   EXPECT_EQ(field[5], "1");
   EXPECT_FALSE(cv::imread(dir + "/out/reach.png").empty());
+  // Steered to its end, every target on intermedia lies within the success radius of the tip.
+  const std::string output = run.Output();
+  const size_t all = output.find("all (by length)");
+  ASSERT_NE(all, std::string::npos) << output;
+  EXPECT_EQ(std::stod(output.substr(all + 15)), 100.0) << output.substr(all);
   t::ChildProcess bad({GwSim(), "reach", "--branch", "vena_hepatica_media", "--out", dir + "/out"},
                       dir + "/log2.txt");
   EXPECT_EQ(bad.WaitExit(60s), 2);

@@ -52,5 +52,16 @@ TEST(SteerToBranch, DoesNotReachABranchNarrowerThanTheWire) {
   EXPECT_EQ(r.steps, kMaxSteps);
 }
 
+TEST(CentrelineShareWithin, IsTheCoveredArcLengthOfAStraightBranch) {
+  // A straight 200 mm tube from z = -50: points on its axis at z = 0 and z = 100 each cover
+  // 2 r of it, radius 15: 60 of 200 mm; one at the start covers only r; none covers nothing.
+  const VesselTree tube(testing::StraightTube(3.0, 200));
+  EXPECT_NEAR(CentrelineShareWithin(tube, 0, {Vec3(0, 0, 0), Vec3(0, 0, 100)}, 15.0), 0.3, 0.005);
+  EXPECT_NEAR(CentrelineShareWithin(tube, 0, {Vec3(0, 0, -50)}, 15.0), 0.075, 0.005);
+  // 9 mm off the axis, the covered chord is 2 sqrt(15^2 - 9^2) = 24 mm.
+  EXPECT_NEAR(CentrelineShareWithin(tube, 0, {Vec3(9, 0, 50)}, 15.0), 0.12, 0.005);
+  EXPECT_EQ(CentrelineShareWithin(tube, 0, {}, 15.0), 0.0);
+}
+
 }  // namespace
 }  // namespace gw::sim
