@@ -128,18 +128,11 @@ VesselTree::VesselTree(VesselSpec spec) : spec_(std::move(spec)) {
   // Junctions. Every child must start inside its parent's lumen...
   for (size_t i = 1; i < spec_.branches.size(); ++i) {
     const BranchSpec& b = spec_.branches[i];
-    const int parent = parents_[i];
-    double best_margin = -1e300;
-    const int first = first_segment_[parent];
-    const int count = static_cast<int>(spec_.branches[parent].points_mm.size()) - 1;
-    for (int s = first; s < first + count; ++s) {
-      best_margin = std::max(best_margin, QuerySegment(s, b.points_mm[0]).margin_mm);
-    }
-    if (best_margin <= 0) {
-      throw VesselError("branch '" + b.name + "' starts " + std::to_string(-best_margin) +
+    const double margin_mm = QueryBranch(parents_[i], b.points_mm[0]).margin_mm;
+    if (margin_mm <= 0) {
+      throw VesselError("branch '" + b.name + "' starts " + std::to_string(-margin_mm) +
                         " mm outside its parent '" + b.parent +
-                        "': a child's first point must "
-                        "lie inside the parent's lumen");
+                        "': a child's first point must lie inside the parent's lumen");
     }
   }
   // ... and two tubes of different branches are neighbours wherever they overlap: the region
@@ -193,14 +186,7 @@ VesselTree::VesselTree(VesselSpec spec) : spec_(std::move(spec)) {
     throw VesselError("insertion point and direction must be finite, direction non-zero");
   }
   spec_.insertion.direction.normalize();
-  LumenQuery best;
-  best.margin_mm = -1e300;
-  const int first = first_segment_[insertion_branch];
-  const int count = static_cast<int>(spec_.branches[insertion_branch].points_mm.size()) - 1;
-  for (int s = first; s < first + count; ++s) {
-    const LumenQuery q = QuerySegment(s, spec_.insertion.point_mm);
-    if (q.margin_mm > best.margin_mm) best = q;
-  }
+  const LumenQuery best = QueryBranch(insertion_branch, spec_.insertion.point_mm);
   if (best.margin_mm <= 0) {
     throw VesselError("insertion point lies " + std::to_string(-best.margin_mm) +
                       " mm outside the lumen of branch '" + spec_.insertion.branch + "'");
@@ -235,6 +221,17 @@ bool VesselTree::CannotBeat(int segment, const Vec3& p, double margin_mm) const 
   const Segment& s = segments_[segment];
   const double slack_mm = s.bound_mm - margin_mm;
   return slack_mm <= 0 || (p - s.centre_mm).squaredNorm() >= slack_mm * slack_mm;
+}
+
+LumenQuery VesselTree::QueryBranch(int branch, const Vec3& p) const {
+  const int first = first_segment_[branch];
+  const int count = static_cast<int>(spec_.branches[branch].points_mm.size()) - 1;
+  LumenQuery best = QuerySegment(first, p);
+  for (int s = first + 1; s < first + count; ++s) {
+    const LumenQuery q = QuerySegment(s, p);
+    if (q.margin_mm > best.margin_mm) best = q;
+  }
+  return best;
 }
 
 LumenQuery VesselTree::QueryNear(int segment, const Vec3& p) const {

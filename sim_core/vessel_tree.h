@@ -108,6 +108,8 @@ class VesselTree {
   Vec3 PointAlong(int branch, double s_mm) const;
 
  private:
+  // The best tube of one branch (set-up checks).
+  LumenQuery QueryBranch(int branch, const Vec3& p_mm) const;
   // True if no point of the segment's tube can have a margin above margin_mm at p.
   bool CannotBeat(int segment, const Vec3& p_mm, double margin_mm) const;
 
