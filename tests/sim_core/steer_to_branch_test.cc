@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "sim_core/porcine_liver.h"
 #include "tests/sim_core/sim_fixtures.h"
 
@@ -39,6 +42,28 @@ TEST(SteerToBranch, ReachesTheEndOfEachHepaticVeinOfTheLiver) {
     const SteerToBranchResult r = Steer(liver, vein);
     EXPECT_TRUE(r.reached_end) << vein << ": " << r.deepest_mm << " of " << r.branch_length_mm;
     EXPECT_LT(r.max_contact_force_n, 0.5) << vein;
+  }
+}
+
+TEST(SteerToBranch, EntersASideBranchOfAStraightTrunkOnEverySide) {
+  // The liver's dextra_3 (58 deg, 2.4 mm, from a 4.6 mm vein), here on a straight trunk and
+  // turned around it every 45 deg: from a straight approach the tip gets into it on every side,
+  // so where the probe misses such a branch in the liver, the approach (the wire pressed to
+  // one wall by the turn behind it) is the cause, not the junction.
+  constexpr double kTrunkRadiusMm = 4.6, kSideRadiusMm = 2.4,
+                   kAngleRad = 58.0 * std::numbers::pi / 180.0;
+  for (int azimuth_deg = 0; azimuth_deg < 360; azimuth_deg += 45) {
+    const double az = azimuth_deg * std::numbers::pi / 180.0;
+    const Vec3 radial(std::cos(az), std::sin(az), 0);
+    VesselSpec spec = testing::SideBranch(0, kTrunkRadiusMm, kSideRadiusMm);
+    spec.branches[1] = testing::StraightBranch(
+        "side", "trunk", 0.4 * kTrunkRadiusMm * radial,
+        std::cos(kAngleRad) * Vec3::UnitZ() + std::sin(kAngleRad) * radial, 40, kSideRadiusMm);
+    const VesselTree vessel(spec);
+    const SteerToBranchResult r = Steer(vessel, "side");
+    EXPECT_TRUE(r.entered) << azimuth_deg << " deg";
+    EXPECT_GT(r.deepest_mm, 30.0) << azimuth_deg << " deg";
+    EXPECT_LT(r.max_contact_force_n, 0.5) << azimuth_deg << " deg";
   }
 }
 
