@@ -18,7 +18,7 @@ std::string Tick(double v) {
   } else if (std::abs(v) >= 1e3) {
     std::snprintf(buf, sizeof buf, "%.0fk", v / 1e3);
   } else {
-    std::snprintf(buf, sizeof buf, "%.2g", v);
+    std::snprintf(buf, sizeof buf, "%.3g", v);  // 120 min, not 1.2e+02
   }
   return buf;
 }
