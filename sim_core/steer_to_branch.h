@@ -7,9 +7,11 @@
 // What it reaches, the wire can reach in this vessel model and physics; where it stops short,
 // the model is the first suspect, not a learner (it found the IVC's wall standing inside vena
 // hepatica intermedia's lumen, which stopped every wire 23.6 mm in). It is a lower bound only:
-// it has no strategy for side branches that leave on the inner side of their parent's curve,
-// which the wire passes by hugging the outer wall (5 of the 6 side branches of
-// porcine_liver_v2 it never enters leave within 80 deg of the inner side). `gw-sim reach` runs it for every navigable
+// it has no strategy for side branches that leave on the inner side of the turn the wire has
+// just taken, which the pushed wire passes pressed to the outer wall (5 of the 6 side branches
+// of porcine_liver_v2 it never enters leave within 80 deg of the inner side; the same branch
+// on a straight trunk it enters from every side, and pulling back with the bend turned
+// towards the branch does not get in either). `gw-sim reach` runs it for every navigable
 // branch.
 #pragma once
 
