@@ -57,17 +57,22 @@ inline VesselSpec YBifurcation(double angle_deg = 40, double trunk_radius = 4,
   return spec;
 }
 
-// A straight trunk along z with one side branch leaving at z = 0 towards +x, angle_deg off the
-// trunk's axis, starting 0.4 trunk radii off the axis as the liver's side branches do
-// (porcine_liver.cc); 40 mm long. Insertion 75 mm below the ostium.
-inline VesselSpec SideBranch(double angle_deg, double trunk_radius, double side_radius) {
+// A straight trunk along z with one side branch leaving at z = 0, angle_deg off the trunk's
+// axis, towards azimuth_deg around it (0 = +x, 90 = +y), starting 0.4 trunk radii off the axis
+// as the liver's side branches do (porcine_liver.cc); 40 mm long. Insertion 75 mm below the
+// ostium.
+inline VesselSpec SideBranch(double angle_deg, double trunk_radius, double side_radius,
+                             double azimuth_deg = 0) {
   VesselSpec spec;
   spec.name = "side_branch";
   spec.branches.push_back(
       StraightBranch("trunk", "", Vec3(0, 0, -80), Vec3::UnitZ(), 160, trunk_radius));
-  const double a = angle_deg * 3.14159265358979323846 / 180.0;
-  spec.branches.push_back(StraightBranch("side", "trunk", Vec3(0.4 * trunk_radius, 0, 0),
-                                         Vec3(std::sin(a), 0, std::cos(a)), 40, side_radius));
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+  const double a = angle_deg * kRadPerDeg, az = azimuth_deg * kRadPerDeg;
+  const Vec3 radial(std::cos(az), std::sin(az), 0);
+  spec.branches.push_back(StraightBranch("side", "trunk", 0.4 * trunk_radius * radial,
+                                         std::sin(a) * radial + std::cos(a) * Vec3::UnitZ(), 40,
+                                         side_radius));
   spec.insertion = {"trunk", Vec3(0, 0, -75), Vec3::UnitZ()};
   return spec;
 }

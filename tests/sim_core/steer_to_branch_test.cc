@@ -5,9 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <numbers>
-
 #include "sim_core/porcine_liver.h"
 #include "tests/sim_core/sim_fixtures.h"
 
@@ -50,16 +47,8 @@ TEST(SteerToBranch, EntersASideBranchOfAStraightTrunkOnEverySide) {
   // turned around it every 45 deg: from a straight approach the tip gets into it on every side,
   // so where the probe misses such a branch in the liver, the approach (the wire pressed to
   // one wall by the turn behind it) is the cause, not the junction.
-  constexpr double kTrunkRadiusMm = 4.6, kSideRadiusMm = 2.4,
-                   kAngleRad = 58.0 * std::numbers::pi / 180.0;
   for (int azimuth_deg = 0; azimuth_deg < 360; azimuth_deg += 45) {
-    const double az = azimuth_deg * std::numbers::pi / 180.0;
-    const Vec3 radial(std::cos(az), std::sin(az), 0);
-    VesselSpec spec = testing::SideBranch(0, kTrunkRadiusMm, kSideRadiusMm);
-    spec.branches[1] = testing::StraightBranch(
-        "side", "trunk", 0.4 * kTrunkRadiusMm * radial,
-        std::cos(kAngleRad) * Vec3::UnitZ() + std::sin(kAngleRad) * radial, 40, kSideRadiusMm);
-    const VesselTree vessel(spec);
+    const VesselTree vessel(testing::SideBranch(58, 4.6, 2.4, azimuth_deg));
     const SteerToBranchResult r = Steer(vessel, "side");
     EXPECT_TRUE(r.entered) << azimuth_deg << " deg";
     EXPECT_GT(r.deepest_mm, 30.0) << azimuth_deg << " deg";
