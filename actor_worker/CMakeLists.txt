@@ -1,26 +1,44 @@
-# actor_worker: the navigation task over an environment interface (simulator now, testbench
-# later), the episode runner with exploration, and the in-process trainer; the actor process
-# that streams episodes to the learner over DDS builds on the same classes.
-add_library(actor_worker STATIC
-  actor_node.cc
-  actor_worker_config.cc
-  episode_runner.cc
-  evaluation_report.cc
-  local_trainer.cc
-  navigation_task.cc
-  sim_wire_environment.cc)
-target_include_directories(actor_worker PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(actor_worker PUBLIC sim_core learner idl_config deploy Threads::Threads)
-target_compile_options(actor_worker PRIVATE ${GWNAV_WARNINGS})
+# actor_worker: everything that acts, in layers (docs/architecture.md, docs/layers.md):
+#   actor_task       the navigation task over the WireEnvironment interface (simulator or
+#                    testbench), the episode runner with exploration, the evaluation report;
+#                    knows anatomy, imaging and learning, not the physics
+#   actor_simulated  the simulator behind that interface, and the actor config's rules
+#   actor_node       the actor process: episodes out and weights in over DDS
+#   actor_local      the one-process trainer: environments on threads, the learner in-process
+add_library(actor_task STATIC
+  task/episode_runner.cc
+  task/evaluation_report.cc
+  task/navigation_task.cc)
+target_include_directories(actor_task PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(actor_task PUBLIC learning sim_anatomy sim_control sim_imaging idl_config)
+target_compile_options(actor_task PRIVATE ${GWNAV_WARNINGS})
+
+add_library(actor_simulated STATIC
+  simulated/actor_worker_config.cc
+  simulated/sim_wire_environment.cc)
+target_link_libraries(actor_simulated PUBLIC actor_task sim_physics)
+target_compile_options(actor_simulated PRIVATE ${GWNAV_WARNINGS})
+
+add_library(actor_node STATIC node/actor_node.cc)
+target_link_libraries(actor_node PUBLIC actor_task learner_wire idl runtime Threads::Threads)
+target_compile_options(actor_node PRIVATE ${GWNAV_WARNINGS})
+
+add_library(actor_local STATIC local/local_trainer.cc)
+target_link_libraries(actor_local PUBLIC actor_task training_run Threads::Threads)
+target_compile_options(actor_local PRIVATE ${GWNAV_WARNINGS})
+
+# The component as a whole, for the tools and tests that use all of it.
+add_library(actor_worker INTERFACE)
+target_link_libraries(actor_worker INTERFACE actor_task actor_simulated actor_node actor_local)
 
 add_executable(gw-train-local tools/gw_train_local_main.cc)
-target_link_libraries(gw-train-local PRIVATE actor_worker)
+target_link_libraries(gw-train-local PRIVATE actor_local actor_simulated runtime)
 target_compile_options(gw-train-local PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(gw-eval tools/gw_eval_main.cc)
-target_link_libraries(gw-eval PRIVATE actor_worker)
+target_link_libraries(gw-eval PRIVATE actor_simulated runtime)
 target_compile_options(gw-eval PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(gw-actor tools/gw_actor_main.cc)
-target_link_libraries(gw-actor PRIVATE actor_worker)
+target_link_libraries(gw-actor PRIVATE actor_node actor_simulated runtime)
 target_compile_options(gw-actor PRIVATE ${GWNAV_WARNINGS})

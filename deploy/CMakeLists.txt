@@ -1,16 +1,19 @@
-# deploy: how gwnav processes are launched and operated. The `deploy` library holds the
-# conventions every main follows (flags, config loading, log format, signals); the scripts
-# (setup.sh, test.sh) and the default configs live beside it.
-add_library(deploy STATIC
+# deploy: how gwnav processes are launched and operated.
+#   runtime     the bottom layer every main shares (flags, config loading and --print-config, log
+#               format, SIGINT/SIGTERM, atomic files, CRC-32); it knows no component
+#   gw-config   the top: a tool that checks and prints every component's config
+# The scripts (setup.sh, test.sh, cluster.sh) and the default configs live beside them.
+add_library(runtime STATIC
   runtime/atomic_file.cc
   runtime/command_line.cc
+  runtime/crc32.cc
   runtime/logging.cc
   runtime/process_config.cc
   runtime/shutdown_signal.cc)
-target_include_directories(deploy PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(deploy PUBLIC idl_config spdlog::spdlog Threads::Threads)
-target_compile_options(deploy PRIVATE ${GWNAV_WARNINGS})
-target_compile_definitions(deploy PRIVATE
+target_include_directories(runtime PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(runtime PUBLIC idl_config spdlog::spdlog Threads::Threads)
+target_compile_options(runtime PRIVATE ${GWNAV_WARNINGS})
+target_compile_definitions(runtime PRIVATE
   GWNAV_SOURCE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
 # Default configs travel with the binaries: build/share/gwnav/config/<role>.pbtxt.
@@ -21,5 +24,5 @@ foreach(config IN LISTS default_configs)
 endforeach()
 
 add_executable(gw-config tools/gw_config_main.cc)
-target_link_libraries(gw-config PRIVATE deploy learner actor_worker tracker manipulator_agent)
+target_link_libraries(gw-config PRIVATE runtime learning actor_simulated tracker manipulator_agent)
 target_compile_options(gw-config PRIVATE ${GWNAV_WARNINGS})

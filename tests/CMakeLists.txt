@@ -8,7 +8,7 @@ set(GWNAV_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 
 add_library(gwnav_test_support STATIC support/child_process.cc support/wire_samples.cc)
 target_include_directories(gwnav_test_support PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(gwnav_test_support PUBLIC idl)
+target_link_libraries(gwnav_test_support PUBLIC idl runtime)
 target_compile_options(gwnav_test_support PRIVATE ${GWNAV_WARNINGS})
 
 # A counting global operator new, for the tests that assert allocation-free hot paths only.
@@ -62,6 +62,7 @@ function(gwnav_test name label)
     ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")
 endfunction()
 
+add_subdirectory(architecture)
 add_subdirectory(idl)
 add_subdirectory(deploy)
 add_subdirectory(sim_core)

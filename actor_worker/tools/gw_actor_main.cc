@@ -9,12 +9,13 @@
 
 #include <iostream>
 
-#include "actor_worker/actor_node.h"
-#include "actor_worker/actor_worker_config.h"
+#include "actor_worker/node/actor_node.h"
+#include "actor_worker/simulated/actor_worker_config.h"
+#include "actor_worker/simulated/sim_wire_environment.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
 #include "deploy/runtime/shutdown_signal.h"
-#include "sim_core/vessel_file.h"
+#include "sim_core/anatomy/vessel_file.h"
 
 namespace {
 

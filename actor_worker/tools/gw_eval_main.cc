@@ -13,15 +13,16 @@
 
 #include <iostream>
 
-#include "actor_worker/actor_worker_config.h"
-#include "actor_worker/evaluation_report.h"
+#include "actor_worker/simulated/actor_worker_config.h"
+#include "actor_worker/simulated/sim_wire_environment.h"
+#include "actor_worker/task/evaluation_report.h"
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
-#include "learner/checkpoint.h"
-#include "sim_core/vessel_file.h"
+#include "learner/learning/checkpoint.h"
+#include "sim_core/anatomy/vessel_file.h"
 
 namespace {
 

@@ -15,17 +15,18 @@
 #include <iostream>
 #include <thread>
 
-#include "actor_worker/actor_worker_config.h"
-#include "actor_worker/local_trainer.h"
-#include "actor_worker/navigation_task.h"
+#include "actor_worker/local/local_trainer.h"
+#include "actor_worker/simulated/actor_worker_config.h"
+#include "actor_worker/simulated/sim_wire_environment.h"
+#include "actor_worker/task/navigation_task.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
 #include "deploy/runtime/shutdown_signal.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/learner.pb.h"
-#include "learner/learner.h"
-#include "learner/learner_config.h"
-#include "sim_core/vessel_file.h"
+#include "learner/learning/learner.h"
+#include "learner/learning/learner_config.h"
+#include "sim_core/anatomy/vessel_file.h"
 
 namespace {
 

@@ -8,10 +8,10 @@
 #include <map>
 #include <memory>
 
-#include "actor_worker/actor_worker_config.h"
+#include "actor_worker/simulated/actor_worker_config.h"
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/process_config.h"
-#include "learner/learner_config.h"
+#include "learner/learning/learner_config.h"
 #include "manipulator_agent/manipulator_agent_config.h"
 #include "tracker/tracker_config.h"
 

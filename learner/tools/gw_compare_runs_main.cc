@@ -6,8 +6,8 @@
 #include <iostream>
 
 #include "deploy/runtime/command_line.h"
-#include "learner/learning_curve.h"
-#include "learner/run_directory.h"
+#include "learner/run/learning_curve.h"
+#include "learner/run/run_directory.h"
 
 namespace {
 

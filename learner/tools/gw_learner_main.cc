@@ -14,8 +14,8 @@
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
 #include "deploy/runtime/shutdown_signal.h"
-#include "learner/learner_config.h"
-#include "learner/learner_node.h"
+#include "learner/learning/learner_config.h"
+#include "learner/node/learner_node.h"
 
 namespace {
 

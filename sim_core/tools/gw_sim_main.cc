@@ -32,14 +32,14 @@
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
 #include "idl/config/actor_worker.pb.h"
-#include "sim_core/fluoroscopy.h"
-#include "sim_core/scene_picture.h"
-#include "sim_core/sim_config.h"
-#include "sim_core/simulator.h"
-#include "sim_core/steer_to_branch.h"
-#include "sim_core/turn_then_push.h"
-#include "sim_core/vessel_file.h"
-#include "sim_core/wire_model.h"
+#include "sim_core/anatomy/vessel_file.h"
+#include "sim_core/imaging/fluoroscopy.h"
+#include "sim_core/imaging/scene_picture.h"
+#include "sim_core/physics/sim_config.h"
+#include "sim_core/physics/simulator.h"
+#include "sim_core/physics/wire_model.h"
+#include "sim_core/probes/steer_to_branch.h"
+#include "sim_core/probes/turn_then_push.h"
 
 namespace {
 

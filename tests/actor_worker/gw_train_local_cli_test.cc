@@ -13,7 +13,7 @@
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
 #include "idl/config/learner.pb.h"
-#include "learner/checkpoint.h"
+#include "learner/learning/checkpoint.h"
 #include "tests/support/child_process.h"
 
 namespace {

@@ -4,9 +4,10 @@
 // discounted sum), the terminal flag and the achieved goal the sampler computed.
 #include <gtest/gtest.h>
 
-#include "actor_worker/episode_runner.h"
-#include "actor_worker/navigation_task.h"
-#include "learner/her_sampler.h"
+#include "actor_worker/simulated/sim_wire_environment.h"
+#include "actor_worker/task/episode_runner.h"
+#include "actor_worker/task/navigation_task.h"
+#include "learner/learning/her_sampler.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/sim_core/sim_fixtures.h"
 

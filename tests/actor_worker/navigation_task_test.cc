@@ -1,7 +1,7 @@
 // NavigationTask against a scripted wire (exact frames, so every number is known): observation
 // layout and normalisation, the tracking delay's interpolation, success, and the outcome
 // classes; target sampling on the navigable centrelines.
-#include "actor_worker/navigation_task.h"
+#include "actor_worker/task/navigation_task.h"
 
 #include <gtest/gtest.h>
 

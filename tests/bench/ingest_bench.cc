@@ -16,8 +16,8 @@
 #include "deploy/runtime/process_config.h"
 #include "idl/config/config_loader.h"
 #include "idl/dds/participant.h"
-#include "learner/episode_chunks.h"
-#include "learner/learner.h"
+#include "learner/learning/learner.h"
+#include "learner/wire/episode_chunks.h"
 #include "tests/bench/random_episode.h"
 
 namespace {

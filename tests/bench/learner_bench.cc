@@ -14,7 +14,7 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/process_config.h"
 #include "idl/config/config_loader.h"
-#include "learner/learner.h"
+#include "learner/learning/learner.h"
 #include "tests/bench/random_episode.h"
 
 namespace {

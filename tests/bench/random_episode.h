@@ -2,7 +2,7 @@
 // [-1, 1], achieved goals and the goal scaled to +-50 mm (so few relabelled goals are reached).
 #pragma once
 
-#include "learner/episode.h"
+#include "learner/learning/episode.h"
 
 namespace gw::bench {
 

@@ -8,11 +8,11 @@
 #include <string>
 
 #include "deploy/runtime/command_line.h"
+#include "deploy/runtime/process_config.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
-#include "deploy/runtime/process_config.h"
-#include "sim_core/porcine_liver.h"
-#include "sim_core/simulator.h"
+#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/physics/simulator.h"
 
 namespace {
 

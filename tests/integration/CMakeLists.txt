@@ -1,9 +1,9 @@
 # Multi-process tests of the wire contract. gw-wire-peer is the other process.
 add_executable(gw-wire-peer wire_peer_main.cc)
-target_link_libraries(gw-wire-peer PRIVATE deploy idl gwnav_test_support)
+target_link_libraries(gw-wire-peer PRIVATE runtime idl gwnav_test_support)
 target_compile_options(gw-wire-peer PRIVATE ${GWNAV_WARNINGS})
 
-set(peer_libs idl deploy)
+set(peer_libs idl runtime)
 gwnav_test(wire_roundtrip_test integration SOURCES wire_roundtrip_test.cc LIBS ${peer_libs})
 gwnav_test(policy_weights_test integration SOURCES policy_weights_test.cc LIBS ${peer_libs})
 gwnav_test(discovery_test integration SOURCES discovery_test.cc LIBS ${peer_libs} TIMEOUT 180)
@@ -33,7 +33,7 @@ set_tests_properties(loopback_only_test PROPERTIES
 # The distributed actor-learner as processes (gw-learner, gw-actor), and the local cluster
 # script that supervises them.
 gwnav_test(distributed_training_test integration SOURCES distributed_training_test.cc
-           LIBS idl idl_config deploy TIMEOUT 400)
+           LIBS idl idl_config runtime TIMEOUT 400)
 add_dependencies(distributed_training_test gw-learner gw-actor)
 # Serial: it compares /dev/shm before and after.
 gwnav_allocate_domain(cluster_script_domain)

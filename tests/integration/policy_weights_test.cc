@@ -5,8 +5,8 @@
 
 #include <chrono>
 
-#include "idl/dds/crc32.h"
 #include "idl/dds/participant.h"
+#include "idl/dds/policy_weights_crc.h"
 #include "tests/support/child_process.h"
 #include "tests/support/wire_samples.h"
 

@@ -18,8 +18,8 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/shutdown_signal.h"
-#include "idl/dds/crc32.h"
 #include "idl/dds/participant.h"
+#include "idl/dds/policy_weights_crc.h"
 #include "tests/support/wire_samples.h"
 
 namespace {

@@ -1,14 +1,14 @@
 // Checkpoints: a round trip restores every piece of learner state; a run restored from a
 // checkpoint and fed the same episodes makes bit-identical updates to one that never stopped;
 // truncated, corrupt, foreign and mismatched files are refused with errors that say why.
-#include "learner/checkpoint.h"
+#include "learner/learning/checkpoint.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "learner/run_directory.h"
-#include "learner/run_progress.h"
+#include "learner/learning/run_progress.h"
+#include "learner/run/run_directory.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/support/child_process.h"
 

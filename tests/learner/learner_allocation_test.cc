@@ -3,7 +3,7 @@
 // tests/support/allocation_counter (a counting global operator new).
 #include <gtest/gtest.h>
 
-#include "learner/learner.h"
+#include "learner/learning/learner.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/support/allocation_counter.h"
 

@@ -1,13 +1,13 @@
 // Mlp and Adam: analytic gradients against central finite differences (in double precision
 // arithmetic on the float network's own parameters), dL/dx likewise, and Adam minimising a
 // quadratic to its known minimum.
-#include "learner/mlp.h"
+#include "learner/learning/mlp.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "learner/adam.h"
+#include "learner/learning/adam.h"
 
 namespace gw::learner {
 namespace {

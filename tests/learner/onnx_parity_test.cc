@@ -4,8 +4,8 @@
 
 #include <opencv2/dnn.hpp>
 
-#include "learner/onnx_export.h"
-#include "learner/policy.h"
+#include "learner/learning/onnx_export.h"
+#include "learner/learning/policy.h"
 #include "tests/support/child_process.h"
 
 namespace gw::learner {

@@ -4,8 +4,8 @@
 // teaches nothing, so this fails if relabelling, rewards, targets or gradients are wrong.
 #include <gtest/gtest.h>
 
-#include "actor_worker/local_trainer.h"
-#include "learner/checkpoint.h"
+#include "actor_worker/local/local_trainer.h"
+#include "learner/learning/checkpoint.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/support/child_process.h"
 #include "tests/support/point_mass_task.h"

@@ -1,7 +1,7 @@
 // RateLimiter: a fast inserter and a slow sampler on two threads; the sampled/inserted ratio
 // stays within the error buffer of samples_per_insert at every point both sides observe, the
 // inserter is throttled (it cannot run ahead), and samples wait for min_size_to_sample.
-#include "learner/rate_limiter.h"
+#include "learner/learning/rate_limiter.h"
 
 #include <gtest/gtest.h>
 

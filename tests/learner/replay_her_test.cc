@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <map>
 
-#include "learner/her_sampler.h"
-#include "learner/replay_buffer.h"
+#include "learner/learning/her_sampler.h"
+#include "learner/learning/replay_buffer.h"
 
 namespace gw::learner {
 namespace {

@@ -8,8 +8,8 @@
 #include <random>
 
 #include "gw_rlPubSubTypes.h"
-#include "learner/episode_chunks.h"
-#include "learner/policy_weights.h"
+#include "learner/wire/episode_chunks.h"
+#include "learner/wire/policy_weights.h"
 
 namespace gw::learner {
 namespace {

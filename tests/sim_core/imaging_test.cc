@@ -5,9 +5,9 @@
 #include <cstdlib>
 #include <opencv2/imgcodecs.hpp>
 
-#include "sim_core/carm.h"
-#include "sim_core/fluoroscopy.h"
-#include "sim_core/porcine_liver.h"
+#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/imaging/carm.h"
+#include "sim_core/imaging/fluoroscopy.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {

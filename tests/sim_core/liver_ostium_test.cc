@@ -7,9 +7,9 @@
 #include <initializer_list>
 #include <string>
 
-#include "sim_core/porcine_liver.h"
-#include "sim_core/simulator.h"
-#include "sim_core/turn_then_push.h"
+#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/physics/simulator.h"
+#include "sim_core/probes/turn_then_push.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {

@@ -6,8 +6,8 @@
 
 #include <random>
 
-#include "sim_core/porcine_liver.h"
-#include "sim_core/simulator.h"
+#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/physics/simulator.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {

@@ -2,13 +2,14 @@
 // the bending, twist and stretch residuals) and, at the rest shape, the Gauss-Newton Hessian.
 // The reference energy transports the twist frames in space with the edges, as the
 // simulator does between Newton iterates.
+#include "sim_core/physics/rod_geometry.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <random>
 
-#include "sim_core/newton_step.h"
-#include "sim_core/rod_geometry.h"
+#include "sim_core/physics/newton_step.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {

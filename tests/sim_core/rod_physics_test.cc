@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "sim_core/rod_geometry.h"
-#include "sim_core/simulator.h"
+#include "sim_core/physics/rod_geometry.h"
+#include "sim_core/physics/simulator.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {

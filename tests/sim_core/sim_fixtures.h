@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
-#include "sim_core/vessel_tree.h"
-#include "sim_core/wire_model.h"
 #include "idl/config/sim.pb.h"
+#include "sim_core/anatomy/vessel_tree.h"
+#include "sim_core/physics/wire_model.h"
 
 namespace gw::sim::testing {
 

@@ -1,11 +1,11 @@
 // The steering probe (sim_core/steer_to_branch.h): it must reach the end of branches a wire can
 // reach, here both children of a Y and the liver's three hepatic veins, and must not report a
 // branch the wire cannot enter as reached.
-#include "sim_core/steer_to_branch.h"
+#include "sim_core/probes/steer_to_branch.h"
 
 #include <gtest/gtest.h>
 
-#include "sim_core/porcine_liver.h"
+#include "sim_core/anatomy/porcine_liver.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {

@@ -3,8 +3,8 @@
 // tests/support/allocation_counter (a counting global operator new).
 #include <gtest/gtest.h>
 
-#include "sim_core/porcine_liver.h"
-#include "sim_core/simulator.h"
+#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/physics/simulator.h"
 #include "tests/sim_core/sim_fixtures.h"
 #include "tests/support/allocation_counter.h"
 

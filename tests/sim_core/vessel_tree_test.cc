@@ -1,6 +1,6 @@
 // Vessel geometry: the built-in liver model's anatomy, its determinism, the generator, the
 // JSON format round trip, and the errors a bad file meets.
-#include "sim_core/vessel_tree.h"
+#include "sim_core/anatomy/vessel_tree.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "sim_core/porcine_liver.h"
-#include "sim_core/vessel_file.h"
+#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/anatomy/vessel_file.h"
 #include "tests/sim_core/sim_fixtures.h"
 
 namespace gw::sim {

@@ -4,7 +4,7 @@
 // success_radius. Observation = position, goal input = goal = target position.
 #pragma once
 
-#include "actor_worker/goal_environment.h"
+#include "actor_worker/task/goal_environment.h"
 
 namespace gw::testing {
 

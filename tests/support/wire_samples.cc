@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "idl/dds/crc32.h"
+#include "idl/dds/policy_weights_crc.h"
 
 namespace gw::testing {
 namespace {

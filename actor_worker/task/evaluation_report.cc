@@ -1,0 +1,222 @@
+#include "actor_worker/task/evaluation_report.h"
+
+#include <cstdio>
+#include <fstream>
+#include <numeric>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "learner/learning/uniform01.h"
+#include "sim_core/imaging/scene_picture.h"
+
+namespace gw::actor {
+
+using gw::learner::Uniform01;
+namespace {
+
+using gw::learner::EpisodeOutcome;
+
+void Accumulate(const BranchEvaluation& from, BranchEvaluation* to) {
+  to->episodes += from.episodes;
+  for (int k = 0; k < gw::learner::kOutcomeCount; ++k) to->outcomes[k] += from.outcomes[k];
+  to->times_to_target_s.insert(to->times_to_target_s.end(), from.times_to_target_s.begin(),
+                               from.times_to_target_s.end());
+  to->rotation_sign_changes += from.rotation_sign_changes;
+  to->episode_seconds += from.episode_seconds;
+}
+
+}  // namespace
+
+double BranchEvaluation::mean_time_to_target_s() const {
+  if (times_to_target_s.empty()) return 0;
+  return std::accumulate(times_to_target_s.begin(), times_to_target_s.end(), 0.0) /
+         times_to_target_s.size();
+}
+
+std::vector<int> MainBranches(const gw::sim::VesselTree& vessel) {
+  std::vector<int> mains;
+  const int n = static_cast<int>(vessel.branches().size());
+  for (int b = 0; b < n; ++b) {
+    const int parent = vessel.parent_of(b);
+    if (parent < 0 || vessel.parent_of(parent) >= 0) continue;  // not a child of the root
+    bool navigable = false;
+    for (int d = 0; d < n; ++d) {
+      navigable = navigable || (vessel.branches()[d].navigable && vessel.IsAncestorOrSelf(b, d));
+    }
+    if (navigable) mains.push_back(b);
+  }
+  return mains;
+}
+
+EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* policy,
+                                int targets_per_branch, uint64_t seed,
+                                const std::function<void(int, int)>& progress) {
+  const gw::sim::VesselTree& vessel = task->vessel();
+  EvaluationReport report;
+  report.policy_version = policy->version();
+  const std::vector<int> mains = MainBranches(vessel);
+  std::mt19937_64 rng(seed);
+  const int total = targets_per_branch * static_cast<int>(mains.size());
+  const double period_s = task->control_period_s();
+  int done = 0;
+  for (size_t m = 0; m < mains.size(); ++m) {
+    BranchEvaluation branch;
+    branch.main_branch = vessel.branches()[mains[m]].name;
+    // Navigable branches of this subtree, weighted by centreline length.
+    std::vector<int> subtree;
+    std::vector<double> cumulative;
+    double length = 0;
+    for (int b = 0; b < static_cast<int>(vessel.branches().size()); ++b) {
+      if (!vessel.branches()[b].navigable || !vessel.IsAncestorOrSelf(mains[m], b)) continue;
+      subtree.push_back(b);
+      length += vessel.BranchLength(b);
+      cumulative.push_back(length);
+    }
+    for (int e = 0; e < targets_per_branch; ++e) {
+      const double s = Uniform01(&rng) * length;
+      size_t k = 0;
+      while (k + 1 < cumulative.size() && cumulative[k] < s) ++k;
+      const double before = k == 0 ? 0.0 : cumulative[k - 1];
+      const Eigen::Vector3d target = vessel.PointAlong(subtree[k], s - before);
+      GoalStep step = task->ResetWithTarget(target, subtree[k]);
+      EvaluatedTrajectory trajectory;
+      trajectory.main_branch = static_cast<int>(m);
+      trajectory.target_mm = target;
+      trajectory.tip_mm.push_back(task->frame().tip_mm);
+      float last_rotation = 0;
+      while (!step.done) {
+        const gw::learner::VectorF& a = policy->Act(*step.observation, task->goal_input());
+        if (a[0] != 0 && last_rotation != 0 && (a[0] > 0) != (last_rotation > 0)) {
+          ++branch.rotation_sign_changes;
+        }
+        if (a[0] != 0) last_rotation = a[0];
+        step = task->Step(a);
+        trajectory.tip_mm.push_back(task->frame().tip_mm);
+      }
+      trajectory.outcome = task->outcome();
+      trajectory.target_branch = subtree[k];
+      trajectory.steps = task->steps();
+      trajectory.duration_s = task->steps() * period_s;
+      ++branch.episodes;
+      ++branch.outcomes[static_cast<int>(task->outcome())];
+      branch.episode_seconds += task->steps() * period_s;
+      if (task->outcome() == EpisodeOutcome::kSuccess) {
+        branch.times_to_target_s.push_back(task->steps() * period_s);
+      }
+      report.trajectories.push_back(std::move(trajectory));
+      if (progress) progress(++done, total);
+    }
+    Accumulate(branch, &report.overall);
+    report.branches.push_back(std::move(branch));
+  }
+  report.overall.main_branch = "all";
+  return report;
+}
+
+std::string FormatReportTable(const EvaluationReport& r) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-28s %8s %9s %12s %8s %8s %8s %8s %9s\n", "main branch",
+                "episodes", "success", "time to tgt", "success", "wrong br", "entangl", "timeout",
+                "wiggle");
+  out << line;
+  std::snprintf(line, sizeof line, "%-28s %8s %9s %12s %8s %8s %8s %8s %9s\n", "", "", "rate",
+                "mean (s)", "count", "count", "count", "count", "(1/s)");
+  out << line;
+  std::vector<const BranchEvaluation*> rows;
+  for (const auto& b : r.branches) rows.push_back(&b);
+  rows.push_back(&r.overall);
+  for (const BranchEvaluation* b : rows) {
+    std::snprintf(line, sizeof line, "%-28s %8d %8.1f%% %12.1f %8d %8d %8d %8d %9.2f\n",
+                  b->main_branch.c_str(), b->episodes, 100 * b->success_rate(),
+                  b->mean_time_to_target_s(), b->outcomes[0], b->outcomes[1], b->outcomes[2],
+                  b->outcomes[3], b->wiggle_per_s());
+    out << line;
+  }
+  return out.str();
+}
+
+void WriteReportCsv(const EvaluationReport& r, const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << "main_branch,episodes,success_rate,mean_time_to_target_s,success,wrong_branch,"
+         "entanglement,timeout,wiggle_per_s,policy_version\n";
+  std::vector<const BranchEvaluation*> rows;
+  for (const auto& b : r.branches) rows.push_back(&b);
+  rows.push_back(&r.overall);
+  for (const BranchEvaluation* b : rows) {
+    out << b->main_branch << "," << b->episodes << "," << b->success_rate() << ","
+        << b->mean_time_to_target_s() << "," << b->outcomes[0] << "," << b->outcomes[1] << ","
+        << b->outcomes[2] << "," << b->outcomes[3] << "," << b->wiggle_per_s() << ","
+        << r.policy_version << "\n";
+  }
+}
+
+std::string FormatTargetSiteTable(const EvaluationReport& r, const gw::sim::VesselTree& vessel) {
+  struct Count {
+    int success = 0, episodes = 0;
+  };
+  std::vector<Count> trunk(r.branches.size()), side(r.branches.size());
+  for (const EvaluatedTrajectory& t : r.trajectories) {
+    const bool on_trunk =
+        vessel.branches()[t.target_branch].name == r.branches[t.main_branch].main_branch;
+    Count& c = (on_trunk ? trunk : side)[t.main_branch];
+    ++c.episodes;
+    c.success += t.outcome == EpisodeOutcome::kSuccess;
+  }
+  auto cell = [](const Count& c) {
+    char text[48];
+    if (c.episodes == 0) return std::string("-");
+    std::snprintf(text, sizeof text, "%5.1f%% (%d/%d)", 100.0 * c.success / c.episodes, c.success,
+                  c.episodes);
+    return std::string(text);
+  };
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-28s %20s %20s\n", "target site", "on the main branch",
+                "in a side branch");
+  out << line;
+  for (size_t m = 0; m < r.branches.size(); ++m) {
+    std::snprintf(line, sizeof line, "%-28s %20s %20s\n", r.branches[m].main_branch.c_str(),
+                  cell(trunk[m]).c_str(), cell(side[m]).c_str());
+    out << line;
+  }
+  return out.str();
+}
+
+void WriteEpisodesCsv(const EvaluationReport& r, const gw::sim::VesselTree& vessel,
+                      const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << "episode,main_branch,target_branch,target_x_mm,target_y_mm,target_z_mm,outcome,steps,"
+         "duration_s,policy_version\n";
+  for (size_t e = 0; e < r.trajectories.size(); ++e) {
+    const EvaluatedTrajectory& t = r.trajectories[e];
+    out << e << "," << r.branches[t.main_branch].main_branch << ","
+        << vessel.branches()[t.target_branch].name << "," << t.target_mm.x() << ","
+        << t.target_mm.y() << "," << t.target_mm.z() << "," << gw::learner::OutcomeName(t.outcome)
+        << "," << t.steps << "," << t.duration_s << "," << r.policy_version << "\n";
+  }
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
+}
+
+void DrawReportTrajectories(const EvaluationReport& r, const gw::sim::VesselTree& vessel,
+                            const std::filesystem::path& png_path) {
+  std::vector<gw::sim::ScenePath> paths;
+  std::vector<gw::sim::SceneMarker> markers;
+  for (const EvaluatedTrajectory& t : r.trajectories) {
+    const bool ok = t.outcome == EpisodeOutcome::kSuccess;
+    paths.push_back({t.tip_mm, ok ? cv::Scalar(60, 160, 40) : cv::Scalar(40, 40, 210), 1});
+    markers.push_back({t.target_mm, ok ? cv::Scalar(30, 110, 20) : cv::Scalar(20, 20, 150)});
+  }
+  char title[160];
+  std::snprintf(
+      title, sizeof title, "tip trajectories, policy v%lld: %d episodes, %.1f %% success (green)",
+      static_cast<long long>(r.policy_version), r.overall.episodes, 100 * r.overall.success_rate());
+  const cv::Mat image = gw::sim::DrawScene(vessel, {}, paths, markers, title);
+  if (!cv::imwrite(png_path.string(), image)) {
+    throw std::runtime_error("cannot write " + png_path.string());
+  }
+}
+
+}  // namespace gw::actor

@@ -1,0 +1,73 @@
+// Evaluation report of a trained policy on the navigation task, like the paper's Table 1 and
+// Fig. 5 (Karstensen et al., IJCARS 2022): N noise-free episodes per main branch (a child of
+// the root vessel whose subtree holds navigable branches: the three hepatic veins of the liver
+// model), targets drawn uniformly along the navigable centrelines of that subtree; per branch
+// the success rate, time to target of the successes, outcome counts and the rotation "wiggle"
+// (sign changes of the rotation command per second); the tip trajectories for a picture.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "actor_worker/task/navigation_task.h"
+#include "learner/learning/policy.h"
+
+namespace gw::actor {
+
+struct BranchEvaluation {
+  std::string main_branch;
+  int episodes = 0;
+  int outcomes[gw::learner::kOutcomeCount] = {};
+  std::vector<double> times_to_target_s;  // successes only
+  int rotation_sign_changes = 0;
+  double episode_seconds = 0;
+
+  double success_rate() const { return episodes ? double(outcomes[0]) / episodes : 0.0; }
+  double wiggle_per_s() const {
+    return episode_seconds > 0 ? rotation_sign_changes / episode_seconds : 0.0;
+  }
+  double mean_time_to_target_s() const;
+};
+
+struct EvaluatedTrajectory {
+  int main_branch = -1;    // index into EvaluationReport::branches
+  int target_branch = -1;  // vessel branch holding the target: the main branch or a side branch
+  int steps = 0;
+  double duration_s = 0;
+  Eigen::Vector3d target_mm = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> tip_mm;
+  gw::learner::EpisodeOutcome outcome = gw::learner::EpisodeOutcome::kTimeout;
+};
+
+struct EvaluationReport {
+  std::vector<BranchEvaluation> branches;
+  BranchEvaluation overall;
+  std::vector<EvaluatedTrajectory> trajectories;
+  int64_t policy_version = 0;
+};
+
+// The main branches of a vessel tree (see above), by branch index.
+std::vector<int> MainBranches(const gw::sim::VesselTree& vessel);
+
+// Runs targets_per_branch episodes per main branch; progress(done, total) after each.
+EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* policy,
+                                int targets_per_branch, uint64_t seed,
+                                const std::function<void(int, int)>& progress = {});
+
+std::string FormatReportTable(const EvaluationReport& report);
+void WriteReportCsv(const EvaluationReport& report, const std::filesystem::path& path);
+// Success per main branch split by where the target lies: on the main branch itself (the
+// vein's trunk) or in one of its side branches, which need a second turn of the tip.
+std::string FormatTargetSiteTable(const EvaluationReport& report,
+                                  const gw::sim::VesselTree& vessel);
+// One row per episode: main branch, target branch and position, outcome, steps, duration.
+void WriteEpisodesCsv(const EvaluationReport& report, const gw::sim::VesselTree& vessel,
+                      const std::filesystem::path& path);
+// Tip trajectories over the vessel tree (frontal and lateral), green for successes, red for
+// failures, targets as circles.
+void DrawReportTrajectories(const EvaluationReport& report, const gw::sim::VesselTree& vessel,
+                            const std::filesystem::path& png_path);
+
+}  // namespace gw::actor
