@@ -39,6 +39,12 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Eigen puts a matrix product's packing buffers on the stack below this size and mallocs them
+# above it. Its default (128 KiB) sends every 256 x 256 product of the learner's networks to the
+# heap, 42 mallocs of up to 256 KiB per DDPG update (learner_allocation_test counts them); 1 MiB
+# keeps them on the stack (at most 2 x 256 KiB for the largest product, far inside a thread's
+# 8 MiB). One value for every target, as the One Definition Rule requires of an Eigen macro.
+add_compile_definitions(EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 
 include(GwnavFastddsgen)
 

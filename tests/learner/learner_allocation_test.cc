@@ -1,6 +1,6 @@
 // The hot paths allocate nothing once warm: a learner update (HER sampling, rate limiter, DDPG
 // update, Polyak) between two weight publications, and a batch-1 policy action. Counted by
-// tests/support/allocation_counter (a counting global operator new).
+// tests/support/allocation_counter (a counting malloc: new, Eigen, and every library).
 #include <gtest/gtest.h>
 
 #include "learner/learning/learner.h"
@@ -33,11 +33,12 @@ TEST(LearnerAllocation, UpdatesAndActionsAllocateNothing) {
   const VectorF obs = VectorF::Random(34), goal = VectorF::Random(2);
   policy.Act(obs, goal);
 
-  // The counter sees an allocation (else the checks below would prove nothing).
+  // The counter sees malloc, new and aligned allocations (else the zeros below prove nothing),
+  // and an Eigen temporary of the kind a careless update would make.
+  ASSERT_EQ(gw::testing::ProbeAllocations(), 3);
   gw::testing::StartCountingAllocations();
-  auto* probe = new std::vector<float>(16);
-  EXPECT_GE(gw::testing::StopCountingAllocations(), 1);
-  delete probe;
+  const MatrixF temporary = e.observations * e.observations.transpose();
+  EXPECT_GE(gw::testing::StopCountingAllocations(), 1) << temporary.sum();
 
   gw::testing::StartCountingAllocations();
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(learner.Update(std::chrono::milliseconds(10)));

@@ -76,12 +76,32 @@ TEST(RateLimiter, HoldsItsRatioUnderAFastInserterAndASlowSampler) {
   EXPECT_NEAR(static_cast<double>(c.sampled) / (c.inserted - min_size), spi, 1.0);
 }
 
+// Both waits would time out after 60 s; Cancel() must end them at once. The 5 s bound is far
+// above any wake-up latency and far below the timeout, so it tells the two apart on any machine.
 TEST(RateLimiter, CancelReleasesWaiters) {
   RateLimiter limiter(1.0, 1000, 10);
-  std::thread waiter([&] { EXPECT_FALSE(limiter.AwaitSample(1, milliseconds(60000))); });
-  std::this_thread::sleep_for(milliseconds(20));
+  ASSERT_TRUE(limiter.AwaitInsert(1011, milliseconds(10)));  // past max_diff: inserts wait
+  ASSERT_FALSE(limiter.CanInsert());
+  ASSERT_FALSE(limiter.CanSample(100000));
+  std::atomic<int> waiting{0};
+  std::atomic<bool> sample_result{true}, insert_result{true};
+  std::thread sampler([&] {
+    ++waiting;
+    sample_result = limiter.AwaitSample(100000, milliseconds(60000));
+  });
+  std::thread inserter([&] {
+    ++waiting;
+    insert_result = limiter.AwaitInsert(100000, milliseconds(60000));
+  });
+  while (waiting < 2) std::this_thread::yield();
+  std::this_thread::sleep_for(milliseconds(50));  // let both reach their wait
+  const auto cancelled_at = std::chrono::steady_clock::now();
   limiter.Cancel();
-  waiter.join();
+  sampler.join();
+  inserter.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - cancelled_at, std::chrono::seconds(5));
+  EXPECT_FALSE(sample_result);
+  EXPECT_FALSE(insert_result);
 }
 
 }  // namespace
