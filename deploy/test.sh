@@ -18,6 +18,21 @@ done
 # participant discovers its peers; the tests pin both to the project's own profiles.
 unset ROS_DISCOVERY_SERVER FASTRTPS_DEFAULT_PROFILES_FILE
 
+# The tests get a temp folder of their own: whatever a test leaves there fails the run (every
+# test removes what it creates), and the folder itself goes either way.
+test_tmp=$(mktemp -d "${TMPDIR:-/tmp}/gwnav_tests.XXXXXX")
+trap 'rm -rf "$test_tmp"' EXIT
+
 echo "[test] running unit and integration tests"
 cd "$build_dir"
-ctest --output-on-failure --no-tests=error -j "$(nproc)" -L 'unit|integration'
+status=0
+TMPDIR="$test_tmp" ctest --output-on-failure --no-tests=error -j "$(nproc)" -L 'unit|integration' ||
+  status=$?
+
+left=$(find "$test_tmp" -mindepth 1 -maxdepth 1 -printf '%f\n' | sort)
+if [[ -n "$left" ]]; then
+  echo "[test] FAILED: the tests left these in their temp folder ($test_tmp):" >&2
+  printf '  %s\n' $left >&2
+  status=1
+fi
+exit "$status"

@@ -9,7 +9,7 @@ set -euo pipefail
 repo=${GWNAV_SOURCE_DIR:?GWNAV_SOURCE_DIR not set}
 bin=${GWNAV_BIN_DIR:-$repo/build/bin}
 domain=${GWNAV_TEST_DOMAIN:?GWNAV_TEST_DOMAIN not set}
-tmp=$(mktemp -d /tmp/gwnav_cluster_script.XXXXXX)
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/gwnav_cluster_script.XXXXXX")
 run="$tmp/run"
 up_pid=""
 

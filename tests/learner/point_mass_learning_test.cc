@@ -4,6 +4,8 @@
 // teaches nothing, so this fails if relabelling, rewards, targets or gradients are wrong.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "actor_worker/local/local_trainer.h"
 #include "learner/learning/checkpoint.h"
 #include "tests/learner/learner_test_config.h"
@@ -22,9 +24,14 @@ TEST(PointMassLearning, ReachesNinetyFivePercentSuccess) {
   o.action_high = gw::learner::VectorF::Constant(2, 1);
   o.run_dir = std::filesystem::path(gw::testing::MakeTempDir("point_mass"));
   o.stop_at_success_rate = 0.95;
-  o.max_wall_s = 240;
+  // Bounded by experience, not by the clock, so a slow machine gets the same chance: the run
+  // stops at 95 % (after about 40 k env steps here) or gives up at 200 k; CTest's timeout is
+  // only the backstop for a hang.
+  o.max_env_steps = 200000;
   o.progress_period_s = 5;
   const gw::actor::LocalTrainingResult r = gw::actor::TrainLocally(o);
+  std::cout << "point mass: " << r.training_env_steps << " env steps, " << r.updates << " updates, "
+            << r.wall_s << " s\n";
   ASSERT_FALSE(r.rounds.empty());
   double best = 0;
   for (const auto& round : r.rounds) best = std::max(best, round.success_rate);

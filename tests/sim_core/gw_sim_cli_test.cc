@@ -2,13 +2,18 @@
 // an error naming the file and line.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/anatomy/vessel_tree.h"
 #include "tests/support/child_process.h"
 
 namespace {
@@ -49,35 +54,58 @@ TEST(GwSimCli, RunsAnActionScriptAndWritesStepsAndPicture) {
   std::filesystem::remove_all(dir);
 }
 
-// The liver's veins leave the IVC at azimuths 10 (sinistra), 80 (intermedia) and 180 deg
-// (dextra). The base turns about the axis pointing back to the base, so a base angle a points
-// the tip at azimuth -a: the tip turned to each vein leads into it, and turned to 270 deg
-// (base 90), where no vein leaves, it stays in the IVC.
+// Which branch a base angle leads into, by the rule of the sweep: the base turns about the axis
+// pointing back to the base, so a base angle a points the angled tip at azimuth -a around the
+// IVC (the vessel's z axis), and a tip pointed within 45 deg of the azimuth at which a hepatic
+// vein leaves the IVC leads into that vein; pointed where no vein leaves, it stays in the IVC.
+// The azimuths come from the model itself (its first segment), not from a table.
+std::string BranchTheSweepRuleExpects(const gw::sim::VesselTree& vessel, int base_angle_deg) {
+  const double kPi = 3.14159265358979323846;
+  const double tip_azimuth = -base_angle_deg * kPi / 180.0;
+  const int ivc = vessel.BranchIndex("vena_cava_inferior");
+  std::string expected = "vena_cava_inferior";
+  double best = kPi / 4;
+  for (int b = 0; b < static_cast<int>(vessel.branches().size()); ++b) {
+    const gw::sim::BranchSpec& branch = vessel.branches()[b];
+    if (vessel.parent_of(b) != ivc || branch.name.rfind("vena_hepatica_", 0) != 0) continue;
+    const Eigen::Vector3d d = branch.points_mm[1] - branch.points_mm[0];
+    const double off = std::remainder(std::atan2(d.y(), d.x()) - tip_azimuth, 2 * kPi);
+    if (std::abs(off) < best) {
+      best = std::abs(off);
+      expected = branch.name;
+    }
+  }
+  return expected;
+}
+
 TEST(GwSimCli, SweepTurnsThenPushesAndNamesTheBranchEachAngleLeadsInto) {
   const std::string dir = t::MakeTempDir("gw_sim_cli");
-  t::ChildProcess run({GwSim(), "sweep", "--angle-step-deg", "90", "--push-mm", "30", "--out",
-                       dir + "/out", "--log-level", "warn"},
+  t::ChildProcess run({GwSim(), "sweep", "--vessel", "porcine_liver_v2", "--angle-step-deg", "90",
+                       "--push-mm", "30", "--out", dir + "/out", "--log-level", "warn"},
                       dir + "/log.txt");
   ASSERT_EQ(run.WaitExit(120s), 0) << run.Output();
+  const gw::sim::VesselTree liver(gw::sim::PorcineLiverV2());
   std::ifstream csv(dir + "/out/sweep.csv");
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("base_angle_deg,first_branch_entered,final_branch,final_depth_mm,", 0), 0u)
       << line;
-  // base angle -> the branch the tip ends in (the first one entered can differ: on the default
-  // porcine_liver_v2, a tip rising past dextra's flared ostium brushes it from 90 deg).
-  std::vector<std::string> rows;
+  // The branch the tip ends in (the first one entered can differ: on porcine_liver_v2, a tip
+  // rising past dextra's flared ostium brushes it from 90 deg).
+  std::set<std::string> ends;
+  int rows = 0;
   while (std::getline(csv, line)) {
     std::stringstream cells(line);
     std::string angle, first, final_branch;
     std::getline(cells, angle, ',');
     std::getline(cells, first, ',');
     std::getline(cells, final_branch, ',');
-    rows.push_back(angle + "," + final_branch);
+    EXPECT_EQ(final_branch, BranchTheSweepRuleExpects(liver, std::stoi(angle))) << line;
+    ends.insert(final_branch);
+    ++rows;
   }
-  EXPECT_EQ(rows,
-            (std::vector<std::string>{"0,vena_hepatica_sinistra", "90,vena_cava_inferior",
-                                      "180,vena_hepatica_dextra", "270,vena_hepatica_intermedia"}));
+  EXPECT_EQ(rows, 4);
+  EXPECT_EQ(ends.size(), 4u) << "four angles 90 deg apart end in the IVC and each of three veins";
   EXPECT_FALSE(cv::imread(dir + "/out/sweep.png").empty());
   t::ChildProcess bad({GwSim(), "sweep", "--angle-step-deg", "0", "--out", dir + "/out"},
                       dir + "/log2.txt");
@@ -111,10 +139,12 @@ TEST(GwSimCli, ReachSteersIntoABranchAndRefusesOneThatDoesNotExist) {
   EXPECT_EQ(field[5], "1");
   EXPECT_FALSE(cv::imread(dir + "/out/reach.png").empty());
   // Steered to its end, every target on intermedia lies within the success radius of the tip.
+  // Its line reads "all (by length)  <share> %", the share after the label's spaces.
+  const std::regex share_line(R"(all \(by length\)\s+([0-9.]+) %)");
+  std::smatch share;
   const std::string output = run.Output();
-  const size_t all = output.find("all (by length)");
-  ASSERT_NE(all, std::string::npos) << output;
-  EXPECT_EQ(std::stod(output.substr(all + 15)), 100.0) << output.substr(all);
+  ASSERT_TRUE(std::regex_search(output, share, share_line)) << output;
+  EXPECT_EQ(std::stod(share[1]), 100.0) << share[0];
   t::ChildProcess bad({GwSim(), "reach", "--branch", "vena_hepatica_media", "--out", dir + "/out"},
                       dir + "/log2.txt");
   EXPECT_EQ(bad.WaitExit(60s), 2);

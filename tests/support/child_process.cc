@@ -8,9 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace gw::testing {
 
@@ -86,9 +88,45 @@ int TestDomain() {
   return std::atoi(domain);
 }
 
+namespace {
+
+struct TempDirs {
+  std::mutex mutex;
+  std::vector<std::string> paths;
+  bool removal_registered = false;
+  pid_t owner = ::getpid();  // a forked child that exits must not remove its parent's folders
+};
+
+TempDirs& Registry() {
+  static TempDirs* dirs = new TempDirs;  // never destroyed: the exit handler still needs it
+  return *dirs;
+}
+
+void RemoveTempDirs() {
+  TempDirs& dirs = Registry();
+  if (::getpid() != dirs.owner) return;
+  std::lock_guard<std::mutex> lock(dirs.mutex);
+  for (const std::string& path : dirs.paths) {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+  dirs.paths.clear();
+}
+
+}  // namespace
+
 std::string MakeTempDir(std::string_view prefix) {
   std::string pattern = (std::filesystem::temp_directory_path() / prefix).string() + "XXXXXX";
   if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed for " + pattern);
+  TempDirs& dirs = Registry();
+  std::lock_guard<std::mutex> lock(dirs.mutex);
+  if (!dirs.removal_registered) {
+    if (std::atexit(RemoveTempDirs) != 0) {
+      throw std::runtime_error("cannot register the removal of " + pattern);
+    }
+    dirs.removal_registered = true;
+  }
+  dirs.paths.push_back(pattern);
   return pattern;
 }
 

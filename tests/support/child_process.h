@@ -41,7 +41,10 @@ std::string ExecutableDir();
 // The DDS domain CTest gave this test (GWNAV_TEST_DOMAIN), unique per test executable.
 int TestDomain();
 
-// A fresh, empty temporary folder for this test's files.
+// A fresh, empty temporary folder for this test's files, under the system temp folder
+// ($TMPDIR). It and everything in it are removed when the test process exits normally, however
+// the test ended (an ASSERT that returned early included); deploy/test.sh fails the run if a
+// test left anything behind, which catches what a crash leaves.
 std::string MakeTempDir(std::string_view prefix);
 
 }  // namespace gw::testing
