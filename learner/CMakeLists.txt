@@ -3,7 +3,8 @@
 #                  sampler, the rate limiter, DDPG, the Learner that drives them, checkpoints,
 #                  ONNX export. No DDS, no OpenCV, no physics: episodes are float matrices.
 #   learner_wire   episodes and policy weights to and from their DDS types (gw_rl.idl)
-#   training_run   a run directory: metrics, evaluations, learning-curve plots, checkpoints, export
+#   training_run   what a training run is, whatever feeds it: the Learner, its run directory
+#                  (metrics, evaluations, plots), the evaluation schedule, checkpoints, export
 #   learner_node   the learner process: the Learner fed from DDS
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
 
@@ -48,7 +49,11 @@ add_library(learner_wire STATIC wire/episode_chunks.cc wire/policy_weights.cc)
 target_link_libraries(learner_wire PUBLIC learning idl)
 target_compile_options(learner_wire PRIVATE ${GWNAV_WARNINGS})
 
-add_library(training_run STATIC run/learning_curve.cc run/run_directory.cc)
+add_library(training_run STATIC
+  run/evaluation_schedule.cc
+  run/learning_curve.cc
+  run/run_directory.cc
+  run/training_run.cc)
 target_link_libraries(training_run PUBLIC learning opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 target_compile_options(training_run PRIVATE ${GWNAV_WARNINGS})
 

@@ -1,13 +1,13 @@
 // TrainLocally: the whole training system in one process, built from the classes the
 // distributed system runs: N GoalEnvironments on threads (what actor processes do) and one
-// Learner on the calling thread (what the learner process does), joined by an in-memory queue
-// instead of DDS. The Learner's rate limiter paces the environments.
+// TrainingRun on the calling thread (what the learner process drives), joined by an in-memory
+// queue instead of DDS. The Learner's rate limiter paces the environments.
 //
 // Evaluation follows the paper: after every `every_training_episodes` training episodes
 // started, the next `episodes` episodes are noise-free evaluation episodes with the newest
 // policy; a round's success rate is reported when all of them have finished.
 //
-// Run directory: learner/run_directory.h (the learner process writes the same files);
+// Run directory: learner/run/run_directory.h (the learner process writes the same files);
 // checkpoints every checkpoint.every_s and at the end, the curve redrawn every progress period,
 // a progress line logged every progress_period_s. Resuming continues from the newest
 // checkpoint and appends to the CSV files.
@@ -22,7 +22,7 @@
 #include "actor_worker/task/episode_runner.h"
 #include "actor_worker/task/goal_environment.h"
 #include "idl/config/learner.pb.h"
-#include "learner/run/run_directory.h"
+#include "learner/run/training_run.h"
 
 namespace gw::actor {
 
@@ -48,16 +48,7 @@ struct LocalTrainerOptions {
 };
 
 using gw::learner::EvaluationRound;
-
-struct LocalTrainingResult {
-  std::vector<EvaluationRound> rounds;  // of this invocation
-  int64_t training_env_steps = 0;
-  int64_t updates = 0;
-  double wall_s = 0;  // over all invocations of the run
-  double first_success_90_wall_s = -1;
-  int64_t first_success_90_env_steps = -1;
-  std::filesystem::path last_checkpoint;
-};
+using LocalTrainingResult = gw::learner::TrainingResult;
 
 // Throws std::runtime_error on an unusable run directory or checkpoint.
 LocalTrainingResult TrainLocally(const LocalTrainerOptions& options);

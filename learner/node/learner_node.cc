@@ -11,9 +11,7 @@
 #include <vector>
 
 #include "idl/dds/participant.h"
-#include "learner/learning/learner.h"
-#include "learner/learning/run_progress.h"
-#include "learner/run/run_directory.h"
+#include "learner/run/training_run.h"
 #include "learner/wire/episode_chunks.h"
 #include "learner/wire/policy_weights.h"
 
@@ -46,13 +44,13 @@ struct EvaluationShare {
   Clock::time_point sent_at;
 };
 
-struct OpenRound {
-  EvaluationRound round;
+// How the open evaluation round (TrainingRun's schedule) is spread over the actors.
+struct RoundAssignment {
+  int64_t round = 0;
   uint64_t min_policy_version = 0;
   uint32_t unassigned = 0;
   std::map<uint32_t, EvaluationShare> shares;
   std::set<std::pair<uint32_t, uint32_t>> seen;  // (actor, episode index)
-  int64_t env_steps = 0;
 };
 
 class LearnerNode {
@@ -61,7 +59,6 @@ class LearnerNode {
   LearnerNodeResult Run();
 
  private:
-  void Restore();
   void LiftVersionAboveActors();
   void PollStatuses();
   void PollChunks();
@@ -72,20 +69,16 @@ class LearnerNode {
   void AssignEvaluation();
   void PollEvalResults();
   void PublishStats();
-  void Progress(double period_s);
-  void Checkpoint(bool final);
-  checkpoint::Progress ProgressState() const;
+  MetricsRow PeriodMetrics(double period_s);
   void LogRefusal(const std::string& what);
-  double WallS() const { return progress_.wall_offset_s + Seconds(Clock::now() - start_); }
   uint64_t NewestVersion() const {
     return static_cast<uint64_t>(learner_.counters().policy_version);
   }
 
   LearnerNodeOptions o_;
-  EpisodeDims dims_;
-  VectorF action_low_, action_high_;
-  Learner learner_;
-  RunDirectory run_;
+  TrainingRun run_;
+  Learner& learner_;
+  const EpisodeDims& dims_;
   EpisodeAssembler assembler_;
   gw::dds::Participant participant_;
   gw::dds::Reader<wire::EpisodeChunk> chunk_reader_;
@@ -95,22 +88,13 @@ class LearnerNode {
   gw::dds::Writer<wire::TrainingStats> stats_writer_;
   gw::dds::Writer<wire::ActorControl> control_writer_;
 
-  Clock::time_point start_ = Clock::now();
   std::map<uint32_t, ActorInfo> actors_;
   std::deque<Episode> waiting_;
   int64_t published_version_ = -1;
   uint64_t next_command_seq_;
-  RunProgress progress_;
   int64_t refusals_ = 0;
-  double latest_success_rate_ = -1;
-  std::optional<OpenRound> open_;
-  std::deque<bool> recent_training_success_;
+  std::optional<RoundAssignment> open_;
   std::vector<int64_t> staleness_;  // versions behind, per episode of this progress period
-  LearnerNodeResult result_;
-  // Loss accumulators and rates of the current period.
-  double loss_critic_ = 0, loss_actor_ = 0, q_mean_ = 0;
-  int64_t loss_count_ = 0, last_steps_ = 0, last_updates_ = 0;
-  double stats_steps_per_s_ = 0, stats_updates_per_s_ = 0;
 };
 
 gw::dds::ParticipantOptions ParticipantFor(const gw::config::LearnerConfig& c) {
@@ -122,17 +106,22 @@ gw::dds::ParticipantOptions ParticipantFor(const gw::config::LearnerConfig& c) {
   return p;
 }
 
+TrainingRunOptions RunOptionsFor(const LearnerNodeOptions& o) {
+  TrainingRunOptions r;
+  r.config = o.config;
+  r.dims = TaskEpisodeDims(o.config.task());
+  TaskActionLimits(o.config.task(), &r.action_low, &r.action_high);
+  r.run_dir = o.run_dir;
+  r.resume = o.resume;
+  r.effective_config_text = o.effective_config_text;
+  return r;
+}
+
 LearnerNode::LearnerNode(const LearnerNodeOptions& o)
     : o_(o),
-      dims_(TaskEpisodeDims(o.config.task())),
-      learner_(
-          o.config, dims_,
-          [&] {
-            TaskActionLimits(o.config.task(), &action_low_, &action_high_);
-            return action_low_;
-          }(),
-          action_high_),
-      run_(o.run_dir, o.resume, o.effective_config_text),
+      run_(RunOptionsFor(o)),
+      learner_(run_.learner()),
+      dims_(run_.dims()),
       assembler_(dims_, o.config.task().max_episode_steps()),
       participant_(ParticipantFor(o.config)),
       chunk_reader_(participant_.MakeReader<wire::EpisodeChunk>()),
@@ -146,19 +135,6 @@ LearnerNode::LearnerNode(const LearnerNodeOptions& o)
   next_command_seq_ = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                                 std::chrono::system_clock::now().time_since_epoch())
                                                 .count());
-  progress_.next_evaluation_at_episode = o.config.evaluation().every_training_episodes();
-}
-
-void LearnerNode::Restore() {
-  const auto c = run_.ReadNewestCheckpoint();
-  if (!c) return;
-  RestoreCheckpoint(*c, &learner_);
-  progress_ = RunProgress::FromCheckpoint(c->progress());
-  spdlog::info(
-      "resumed at {} updates, policy version {}, {} training episodes, {} env steps, replay {} "
-      "transitions",
-      learner_.counters().updates, learner_.counters().policy_version, progress_.training_episodes,
-      progress_.training_env_steps, learner_.replay_transitions());
 }
 
 void LearnerNode::LiftVersionAboveActors() {
@@ -247,27 +223,16 @@ void LearnerNode::IngestWaiting() {
       LogRefusal("episode refused: " + error);
       continue;
     }
-    ++progress_.training_episodes;
-    progress_.training_env_steps += e.transitions();
-    const bool success = e.outcome == EpisodeOutcome::kSuccess;
-    recent_training_success_.push_back(success);
-    if (recent_training_success_.size() > 100) recent_training_success_.pop_front();
+    run_.RecordTrainingEpisode(e);
     staleness_.push_back(
         std::max<int64_t>(0, learner_.counters().policy_version - e.policy_version));
-    run_.RecordEpisode(WallS(), false, progress_.training_episodes, e.outcome, e.transitions(), "",
-                       e.policy_version, -1);
   }
 }
 
 void LearnerNode::RunUpdates(Clock::duration budget) {
   const auto until = Clock::now() + budget;
   while (Clock::now() < until) {
-    const auto stats = learner_.Update(std::chrono::milliseconds(0));
-    if (!stats) return;
-    loss_critic_ += stats->critic_loss;
-    loss_actor_ += stats->actor_loss;
-    q_mean_ += stats->q_mean;
-    ++loss_count_;
+    if (!run_.Update(std::chrono::milliseconds(0))) return;
   }
 }
 
@@ -278,17 +243,14 @@ void LearnerNode::PublishWeightsIfNew() {
 }
 
 void LearnerNode::MaybeOpenRound() {
-  if (open_ || progress_.training_episodes < progress_.next_evaluation_at_episode) return;
+  const EvaluationRound* opened = run_.MaybeOpenRound(run_.progress().training_episodes);
+  if (!opened) return;
   open_.emplace();
-  open_->round.round = ++progress_.evaluation_rounds;
-  open_->round.training_env_steps = progress_.training_env_steps;
-  open_->round.training_episodes = progress_.training_episodes;
+  open_->round = opened->round;
   open_->min_policy_version = NewestVersion();
-  open_->unassigned = static_cast<uint32_t>(o_.config.evaluation().episodes());
-  progress_.next_evaluation_at_episode =
-      progress_.training_episodes + o_.config.evaluation().every_training_episodes();
+  open_->unassigned = static_cast<uint32_t>(run_.schedule().episodes_per_round());
   spdlog::info("evaluation round {}: {} episodes over {} live actors (policy version {})",
-               open_->round.round, open_->unassigned, actors_.size(), open_->min_policy_version);
+               open_->round, open_->unassigned, actors_.size(), open_->min_policy_version);
 }
 
 void LearnerNode::AssignEvaluation() {
@@ -300,7 +262,7 @@ void LearnerNode::AssignEvaluation() {
     c.command_seq(share.command_seq = next_command_seq_++);
     c.command(wire::CONTROL_EVALUATE);
     c.eval_episodes(episodes);
-    c.eval_round(static_cast<uint64_t>(open_->round.round));
+    c.eval_round(static_cast<uint64_t>(open_->round));
     control_writer_.Write(c);
     share.sent_at = now;
   };
@@ -334,7 +296,7 @@ void LearnerNode::AssignEvaluation() {
 
 void LearnerNode::PollEvalResults() {
   while (auto r = eval_reader_.TakeNext()) {
-    if (!open_ || r->eval_round() != static_cast<uint64_t>(open_->round.round) ||
+    if (!open_ || r->eval_round() != static_cast<uint64_t>(open_->round) ||
         r->policy_version() < open_->min_policy_version) {
       continue;  // another round's, or one of a previous learner's
     }
@@ -350,79 +312,47 @@ void LearnerNode::PollEvalResults() {
       continue;
     }
     ++share->second.received;
-    ++open_->round.outcomes[outcome];
-    open_->env_steps += r->steps();
-    ++progress_.evaluation_episodes;
-    progress_.evaluation_env_steps += r->steps();
-    run_.RecordEpisode(WallS(), true, progress_.evaluation_episodes,
-                       static_cast<EpisodeOutcome>(outcome), static_cast<int>(r->steps()),
-                       r->target_branch(), static_cast<int64_t>(r->policy_version()),
-                       static_cast<int>(r->rotation_sign_changes_per_s() * r->time_s() + 0.5f));
+    const bool round_done =
+        run_.RecordEvaluationEpisode(
+                open_->round, static_cast<EpisodeOutcome>(outcome), static_cast<int>(r->steps()),
+                r->target_branch(), static_cast<int64_t>(r->policy_version()),
+                static_cast<int>(r->rotation_sign_changes_per_s() * r->time_s() + 0.5f))
+            .has_value();
+    if (round_done) {
+      open_.reset();
+      return;
+    }
   }
-  if (!open_ || open_->round.episodes() < o_.config.evaluation().episodes()) return;
-  EvaluationRound& round = open_->round;
-  round.success_rate = static_cast<double>(round.outcomes[0]) / round.episodes();
-  round.updates = learner_.counters().updates;
-  round.wall_s = WallS();
-  run_.RecordRound(round);
-  run_.RedrawCurve();
-  latest_success_rate_ = round.success_rate;
-  progress_.best_success_rate = std::max(progress_.best_success_rate, round.success_rate);
-  if (round.success_rate >= 0.9 && progress_.first_success_90_wall_s < 0) {
-    progress_.first_success_90_wall_s = round.wall_s;
-    progress_.first_success_90_env_steps = round.training_env_steps;
-  }
-  open_.reset();
 }
 
 void LearnerNode::PublishStats() {
   const LearnerCounters c = learner_.counters();
   const AssemblerCounters& a = assembler_.counters();
   wire::TrainingStats s;
-  s.env_steps(static_cast<uint64_t>(progress_.training_env_steps));
+  const RunProgress& progress = run_.progress();
+  s.env_steps(static_cast<uint64_t>(progress.training_env_steps));
   s.updates(static_cast<uint64_t>(c.updates));
-  s.episodes(static_cast<uint64_t>(progress_.training_episodes));
+  s.episodes(static_cast<uint64_t>(progress.training_episodes));
   s.policy_version(static_cast<uint64_t>(c.policy_version));
   s.replay_transitions(static_cast<uint64_t>(learner_.replay_transitions()));
   s.chunks_rejected(static_cast<uint64_t>(a.chunks_rejected));
   s.episodes_dropped(static_cast<uint64_t>(a.episodes_dropped + c.rejected_episodes));
-  s.eval_round(static_cast<uint64_t>(progress_.evaluation_rounds - (open_ ? 1 : 0)));
-  s.success_rate(static_cast<float>(latest_success_rate_));
-  s.env_steps_per_s(static_cast<float>(stats_steps_per_s_));
-  s.updates_per_s(static_cast<float>(stats_updates_per_s_));
-  const double n = std::max<int64_t>(loss_count_, 1);
-  s.critic_loss(static_cast<float>(loss_critic_ / n));
-  s.actor_loss(static_cast<float>(loss_actor_ / n));
-  s.q_mean(static_cast<float>(q_mean_ / n));
+  s.eval_round(static_cast<uint64_t>(run_.schedule().rounds_started() -
+                                     (run_.schedule().is_open() ? 1 : 0)));
+  s.success_rate(static_cast<float>(run_.latest_success_rate()));
+  s.env_steps_per_s(static_cast<float>(run_.env_steps_per_s()));
+  s.updates_per_s(static_cast<float>(run_.updates_per_s()));
+  s.critic_loss(static_cast<float>(run_.mean_critic_loss()));
+  s.actor_loss(static_cast<float>(run_.mean_actor_loss()));
+  s.q_mean(static_cast<float>(run_.mean_q()));
   s.live_actors(static_cast<uint32_t>(actors_.size()));
-  s.wall_time_s(WallS());
+  s.wall_time_s(run_.WallS());
   stats_writer_.Write(s);
 }
 
-void LearnerNode::Progress(double period_s) {
-  const LearnerCounters c = learner_.counters();
-  MetricsRow m;
-  m.wall_s = WallS();
-  m.training_env_steps = progress_.training_env_steps;
-  m.evaluation_env_steps = progress_.evaluation_env_steps;
-  m.training_episodes = progress_.training_episodes;
-  m.updates = c.updates;
-  m.replay_transitions = learner_.replay_transitions();
-  m.env_steps_per_s = stats_steps_per_s_ = (progress_.training_env_steps - last_steps_) / period_s;
-  m.updates_per_s = stats_updates_per_s_ = (c.updates - last_updates_) / period_s;
-  last_steps_ = progress_.training_env_steps;
-  last_updates_ = c.updates;
-  const double n = std::max<int64_t>(loss_count_, 1);
-  m.critic_loss = loss_critic_ / n;
-  m.actor_loss = loss_actor_ / n;
-  m.q_mean = q_mean_ / n;
-  for (bool s : recent_training_success_) m.train_success_rate_100 += s;
-  if (!recent_training_success_.empty()) {
-    m.train_success_rate_100 /= recent_training_success_.size();
-  }
-  m.eval_success_rate = latest_success_rate_;
-  m.policy_version = c.policy_version;
-  m.rejected_episodes = assembler_.counters().chunks_rejected + c.rejected_episodes;
+MetricsRow LearnerNode::PeriodMetrics(double period_s) {
+  MetricsRow m = run_.PeriodMetrics(period_s);
+  m.rejected_episodes += assembler_.counters().chunks_rejected;
   m.failed_episodes = assembler_.counters().episodes_dropped;
   std::string staleness = "-";
   if (!staleness_.empty()) {
@@ -434,37 +364,21 @@ void LearnerNode::Progress(double period_s) {
   m.extra = Format("live actors %zu | staleness %s | refused %lld", actors_.size(),
                    staleness.c_str(), static_cast<long long>(refusals_));
   staleness_.clear();
-  run_.RecordMetrics(m);
-  loss_critic_ = loss_actor_ = q_mean_ = 0;
-  loss_count_ = 0;
-}
-
-checkpoint::Progress LearnerNode::ProgressState() const {
-  return progress_.ToCheckpoint(open_.has_value(), WallS());
-}
-
-void LearnerNode::Checkpoint(bool final) {
-  const auto& config = o_.config.checkpoint();
-  if (final) {
-    run_.WriteCheckpoint(learner_, ProgressState(), config.include_replay(), config.keep_last());
-  } else {  // training goes on while the file is written
-    run_.BeginCheckpoint(learner_, ProgressState(), config.include_replay(), config.keep_last());
-  }
-  spdlog::info("checkpoint holds replay {} transitions, {} updates, policy version {}",
-               learner_.replay_transitions(), learner_.counters().updates,
-               learner_.counters().policy_version);
+  return m;
 }
 
 LearnerNodeResult LearnerNode::Run() {
-  Restore();
+  run_.Restore();
   if (o_.resume) LiftVersionAboveActors();
-  last_steps_ = progress_.training_env_steps;
-  last_updates_ = learner_.counters().updates;
   spdlog::info("learner on DDS domain {} ({}), run dir {} (observation {}, goal {}, action {})",
                participant_.domain_id(), participant_.profile(), o_.run_dir.string(),
                dims_.observation, dims_.goal_input, dims_.action);
+  StopConditions stop;
+  stop.max_wall_s = o_.max_wall_s;
+  stop.stop_at_success_rate = o_.stop_at_success_rate;
+  stop.stop_requested = o_.stop_requested;
   const auto invocation_start = Clock::now();
-  auto last_progress = Clock::now(), last_stats = Clock::now(), last_checkpoint = Clock::now();
+  auto last_progress = Clock::now(), last_stats = Clock::now();
   while (true) {
     PollStatuses();
     PollChunks();
@@ -480,23 +394,12 @@ LearnerNodeResult LearnerNode::Run() {
       last_stats = now;
     }
     if (Seconds(now - last_progress) >= o_.progress_period_s) {
-      Progress(Seconds(now - last_progress));
+      run_.RecordMetrics(PeriodMetrics(Seconds(now - last_progress)));
       last_progress = now;
-      run_.RedrawCurve();
+      run_.directory().RedrawCurve();
     }
-    if (Seconds(now - last_checkpoint) >= o_.config.checkpoint().every_s()) {
-      Checkpoint(/*final=*/false);
-      last_checkpoint = Clock::now();
-    }
-    if (latest_success_rate_ >= o_.stop_at_success_rate) {
-      spdlog::info("success rate {:.1f} % reached the stop level", 100 * latest_success_rate_);
-      break;
-    }
-    if (Seconds(now - invocation_start) >= o_.max_wall_s) break;
-    if (o_.stop_requested && o_.stop_requested()) {
-      spdlog::info("stop requested: writing a final checkpoint");
-      break;
-    }
+    if (run_.CheckpointDue()) run_.Checkpoint(/*final=*/false, run_.ProgressState());
+    if (run_.StopReached(stop, Seconds(now - invocation_start))) break;
     // Nothing to learn from yet: wait for data rather than spin.
     if (!learner_.CanUpdate() && waiting_.empty()) {
       chunk_reader_.WaitForData(std::chrono::milliseconds(5));
@@ -504,16 +407,7 @@ LearnerNodeResult LearnerNode::Run() {
   }
   // Episodes already reassembled are data: keep what the rate limiter lets in.
   IngestWaiting();
-  Progress(std::max(1e-3, Seconds(Clock::now() - last_progress)));
-  run_.RedrawCurve();
-  Checkpoint(/*final=*/true);
-  run_.ExportPolicy(*learner_.CurrentPolicy());
-  result_.training_env_steps = progress_.training_env_steps;
-  result_.first_success_90_wall_s = progress_.first_success_90_wall_s;
-  result_.first_success_90_env_steps = progress_.first_success_90_env_steps;
-  result_.updates = learner_.counters().updates;
-  result_.wall_s = WallS();
-  return result_;
+  return run_.Finish(PeriodMetrics(std::max(1e-3, Seconds(Clock::now() - last_progress))));
 }
 
 }  // namespace

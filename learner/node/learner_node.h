@@ -1,5 +1,5 @@
-// LearnerNode: the learner process (DESIGN.md section 2): the Learner of learner.h fed over
-// DDS instead of from threads.
+// LearnerNode: the learner process: a TrainingRun (learner/run/training_run.h) fed over DDS
+// instead of from threads.
 //
 //  - EpisodeChunks from every actor are reassembled and checked by EpisodeAssembler; a refused
 //    chunk or a dropped episode is counted (TrainingStats.chunks_rejected / episodes_dropped)
@@ -25,6 +25,7 @@
 #include <string>
 
 #include "idl/config/learner.pb.h"
+#include "learner/run/training_run.h"
 
 namespace gw::learner {
 
@@ -40,13 +41,7 @@ struct LearnerNodeOptions {
   double actor_lost_after_s = 3;  // the ActorStatus liveliness lease
 };
 
-struct LearnerNodeResult {
-  int64_t training_env_steps = 0;
-  int64_t updates = 0;
-  double wall_s = 0;
-  double first_success_90_wall_s = -1;
-  int64_t first_success_90_env_steps = -1;
-};
+using LearnerNodeResult = TrainingResult;
 
 // Runs until a stop condition; writes a final checkpoint. Throws std::runtime_error (DDS,
 // run directory, checkpoint) on what it cannot recover from.

@@ -22,12 +22,6 @@ std::string Format(const char* format, ...) {
   return buf;
 }
 
-int EvaluationRound::episodes() const {
-  int n = 0;
-  for (int c : outcomes) n += c;
-  return n;
-}
-
 // A CSV file opened for appending; the header is written when the file is new. Rows are
 // flushed at once, so a killed process loses at most the row it was writing.
 class RunDirectory::CsvFile {

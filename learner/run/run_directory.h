@@ -30,19 +30,9 @@
 #include "learner/learning/checkpoint.h"
 #include "learner/learning/episode.h"
 #include "learner/learning/policy.h"
+#include "learner/run/evaluation_schedule.h"
 
 namespace gw::learner {
-
-struct EvaluationRound {
-  int64_t round = 0;
-  int64_t training_env_steps = 0;  // when the round was started
-  int64_t training_episodes = 0;
-  int64_t updates = 0;  // when it finished
-  double wall_s = 0;
-  double success_rate = 0;
-  int outcomes[kOutcomeCount] = {};
-  int episodes() const;
-};
 
 struct MetricsRow {
   double wall_s = 0;

@@ -9,3 +9,4 @@ gwnav_test(learner_allocation_test unit SOURCES learner_allocation_test.cc
 gwnav_test(point_mass_learning_test unit SOURCES point_mass_learning_test.cc
            LIBS gwnav_learning_test_support TIMEOUT 400)
 gwnav_test(wire_codec_test unit SOURCES wire_codec_test.cc LIBS learner)
+gwnav_test(evaluation_schedule_test unit SOURCES evaluation_schedule_test.cc LIBS training_run)
