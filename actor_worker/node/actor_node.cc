@@ -10,8 +10,11 @@
 #include <deque>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "actor_worker/task/episode_runner.h"
+#include "idl/config/config_loader.h"
+#include "idl/config/task_fingerprint.h"
 #include "idl/dds/participant.h"
 #include "learner/wire/episode_chunks.h"
 #include "learner/wire/policy_weights.h"
@@ -20,7 +23,7 @@ namespace gw::actor {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-namespace wire = gw::rl::v1;
+namespace wire = gw::rl::v2;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -63,6 +66,9 @@ class ActorNode {
   gw::dds::Writer<wire::ActorStatus> status_writer_;
   gw::dds::Writer<wire::EvalResult> eval_writer_;
   std::mt19937_64 rng_;
+  const uint64_t task_fingerprint_;  // of o_.config.task(), in every chunk and status
+  const std::string task_text_;      // o_.config.task() as text, in every status
+  bool told_other_task_ = false;     // the refusal of another task's weights is logged once
   const Clock::time_point start_ = Clock::now();
   const std::string hostname_ = Hostname();
 
@@ -109,7 +115,9 @@ ActorNode::ActorNode(const ActorNodeOptions& o, std::unique_ptr<NavigationTask> 
       chunk_writer_(participant_.MakeWriter<wire::EpisodeChunk>()),
       status_writer_(participant_.MakeWriter<wire::ActorStatus>()),
       eval_writer_(participant_.MakeWriter<wire::EvalResult>()),
-      rng_(o.config.seed() != 0 ? o.config.seed() : 0x5851F42D4C957F2Dull * (o.actor_id + 1)) {}
+      rng_(o.config.seed() != 0 ? o.config.seed() : 0x5851F42D4C957F2Dull * (o.actor_id + 1)),
+      task_fingerprint_(gw::config::TaskFingerprint(o.config.task())),
+      task_text_(gw::config::ConfigToText(o.config.task())) {}
 
 void ActorNode::WriteStatus(wire::ActorState state) {
   wire::ActorStatus s;
@@ -131,6 +139,8 @@ void ActorNode::WriteStatus(wire::ActorState state) {
   s.env_steps_per_s(published_steps_per_s_.load());
   s.noise_scale(noise_scale_.load());
   s.uptime_s(Seconds(Clock::now() - start_));
+  s.task_fingerprint(task_fingerprint_);
+  s.task_config(task_text_);
   status_writer_.Write(s);
 }
 
@@ -143,6 +153,17 @@ void ActorNode::TakeWeights() {
                                std::chrono::system_clock::now().time_since_epoch())
                                .count();
     delivery_ms_.push_back(1e-6 * static_cast<double>(now_ns - written_ns));
+    if (w->task_fingerprint() != task_fingerprint_) {
+      ++weights_refused_;
+      if (std::exchange(told_other_task_, true)) continue;
+      spdlog::error(
+          "policy weights version {} refused: the learner runs another task (fingerprint {}, "
+          "this actor's {}); its log names the fields that differ, and later versions are "
+          "refused without a word",
+          w->version(), gw::config::TaskFingerprintText(w->task_fingerprint()),
+          gw::config::TaskFingerprintText(task_fingerprint_));
+      continue;
+    }
     gw::learner::PolicySnapshot snapshot;
     if (const std::string error = gw::learner::FromPolicyWeights(*w, &snapshot); !error.empty()) {
       ++weights_refused_;
@@ -251,8 +272,9 @@ std::unique_ptr<gw::learner::Policy> ActorNode::CurrentPolicy() {
 }
 
 bool ActorNode::Send(const gw::learner::Episode& e) {
-  const auto chunks = gw::learner::SplitEpisode(e, dims_, o_.actor_id, next_episode_id_++,
-                                                &next_chunk_seq_, o_.config.max_chunk_bytes());
+  const auto chunks =
+      gw::learner::SplitEpisode(e, dims_, task_fingerprint_, o_.actor_id, next_episode_id_++,
+                                &next_chunk_seq_, o_.config.max_chunk_bytes());
   for (const wire::EpisodeChunk& chunk : chunks) {
     // A reliable writer that cannot deliver (the learner's reader is full: its rate limiter
     // holds us back) returns false after max_blocking_time without keeping the sample.

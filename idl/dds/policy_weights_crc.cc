@@ -4,7 +4,7 @@
 
 namespace gw::dds {
 
-uint32_t PolicyWeightsCrc(const gw::rl::v1::PolicyWeights& weights) {
+uint32_t PolicyWeightsCrc(const gw::rl::v2::PolicyWeights& weights) {
   const auto& parameters = weights.parameters();
   return gw::deploy::Crc32(parameters.data(), parameters.size() * sizeof(float));
 }

@@ -8,6 +8,6 @@
 
 namespace gw::dds {
 
-uint32_t PolicyWeightsCrc(const gw::rl::v1::PolicyWeights& weights);
+uint32_t PolicyWeightsCrc(const gw::rl::v2::PolicyWeights& weights);
 
 }  // namespace gw::dds

@@ -1,5 +1,5 @@
 // The topic table (see topics.h). Topic names follow "gw/<module>/<Type>"; the version lives in
-// the type name (gw::rl::v1::...), so v1 and v2 of a type can share a domain during a migration.
+// the type name (gw::rl::v2::...), so v1 and v2 of a type can share a domain during a migration.
 #include "idl/dds/topics.h"
 
 #include "gw_rlPubSubTypes.h"
@@ -15,32 +15,33 @@ eprosima::fastdds::dds::TopicDataType* Make() {
 
 }  // namespace
 
-#define GW_TOPIC(Module, Type, topic, writer, reader, keyed)                       \
-  template <>                                                                     \
-  const TopicDescriptor& TopicFor<::gw::Module::v1::Type>() {                     \
-    static const TopicDescriptor descriptor{topic, writer, reader, keyed,         \
-                                            &Make<::gw::Module::v1::Type##PubSubType>}; \
-    return descriptor;                                                            \
+// Module is the versioned module, e.g. rl::v2.
+#define GW_TOPIC(Module, Type, topic, writer, reader, keyed)                        \
+  template <>                                                                       \
+  const TopicDescriptor& TopicFor<::gw::Module::Type>() {                           \
+    static const TopicDescriptor descriptor{topic, writer, reader, keyed,           \
+                                            &Make<::gw::Module::Type##PubSubType>}; \
+    return descriptor;                                                              \
   }
 
-GW_TOPIC(rl, EpisodeChunk, "gw/rl/EpisodeChunk", "episode_chunk_writer",
-         "episode_chunk_reader", false)
-GW_TOPIC(rl, PolicyWeights, "gw/rl/PolicyWeights", "policy_weights_writer",
-         "policy_weights_reader", false)
-GW_TOPIC(rl, ActorStatus, "gw/rl/ActorStatus", "actor_status_writer", "actor_status_reader",
-         true)
-GW_TOPIC(rl, ActorControl, "gw/rl/ActorControl", "actor_control_writer",
-         "actor_control_reader", true)
-GW_TOPIC(rl, EvalResult, "gw/rl/EvalResult", "eval_result_writer", "eval_result_reader", false)
-GW_TOPIC(rl, TrainingStats, "gw/rl/TrainingStats", "training_stats_writer",
-         "training_stats_reader", false)
-GW_TOPIC(tb, FluoroFrame, "gw/tb/FluoroFrame", "fluoro_frame_writer", "fluoro_frame_reader",
+GW_TOPIC(rl::v2, EpisodeChunk, "gw/rl/EpisodeChunk", "episode_chunk_writer", "episode_chunk_reader",
          false)
-GW_TOPIC(tb, TrackingPoints, "gw/tb/TrackingPoints", "tracking_points_writer",
+GW_TOPIC(rl::v2, PolicyWeights, "gw/rl/PolicyWeights", "policy_weights_writer",
+         "policy_weights_reader", false)
+GW_TOPIC(rl::v2, ActorStatus, "gw/rl/ActorStatus", "actor_status_writer", "actor_status_reader",
+         true)
+GW_TOPIC(rl::v2, ActorControl, "gw/rl/ActorControl", "actor_control_writer", "actor_control_reader",
+         true)
+GW_TOPIC(rl::v2, EvalResult, "gw/rl/EvalResult", "eval_result_writer", "eval_result_reader", false)
+GW_TOPIC(rl::v2, TrainingStats, "gw/rl/TrainingStats", "training_stats_writer",
+         "training_stats_reader", false)
+GW_TOPIC(tb::v1, FluoroFrame, "gw/tb/FluoroFrame", "fluoro_frame_writer", "fluoro_frame_reader",
+         false)
+GW_TOPIC(tb::v1, TrackingPoints, "gw/tb/TrackingPoints", "tracking_points_writer",
          "tracking_points_reader", false)
-GW_TOPIC(tb, ManipulatorCommand, "gw/tb/ManipulatorCommand", "manipulator_command_policy_writer",
-         "manipulator_command_reader", false)
-GW_TOPIC(tb, ManipulatorState, "gw/tb/ManipulatorState", "manipulator_state_writer",
+GW_TOPIC(tb::v1, ManipulatorCommand, "gw/tb/ManipulatorCommand",
+         "manipulator_command_policy_writer", "manipulator_command_reader", false)
+GW_TOPIC(tb::v1, ManipulatorState, "gw/tb/ManipulatorState", "manipulator_state_writer",
          "manipulator_state_reader", false)
 
 #undef GW_TOPIC

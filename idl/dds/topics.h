@@ -20,7 +20,7 @@ struct TopicDescriptor {
   std::string_view reader_profile;  // default <data_reader> profile
   bool keyed;
   // A new Fast DDS type support object; the participant takes ownership. Its getName() is the
-  // versioned type name DDS matches on ("gw::rl::v1::EpisodeChunk").
+  // versioned type name DDS matches on ("gw::rl::v2::EpisodeChunk").
   eprosima::fastdds::dds::TopicDataType* (*make_type_support)();
 };
 

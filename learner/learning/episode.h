@@ -15,7 +15,7 @@
 
 namespace gw::learner {
 
-// The classes of a finished episode; gw::rl::v1::EpisodeOutcome (idl/wire/gw_rl.idl) carries the
+// The classes of a finished episode; gw::rl::v2::EpisodeOutcome (idl/wire/gw_rl.idl) carries the
 // same four on the wire, plus OUTCOME_NONE (still running) and OUTCOME_SIM_ERROR, offset by one.
 enum class EpisodeOutcome : int32_t {
   kSuccess = 0,

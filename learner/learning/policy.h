@@ -1,4 +1,4 @@
-// PolicySnapshot and Policy: the actor as the learner ships it (what gw::rl::v1::PolicyWeights
+// PolicySnapshot and Policy: the actor as the learner ships it (what gw::rl::v2::PolicyWeights
 // carries) and its inference on the acting side.
 //
 // The actor maps [normalised observation; normalised goal input] to a tanh action in [-1, 1]^A;

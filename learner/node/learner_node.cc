@@ -1,5 +1,6 @@
 #include "learner/node/learner_node.h"
 
+#include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "idl/config/task_fingerprint.h"
 #include "idl/dds/participant.h"
 #include "learner/run/training_run.h"
 #include "learner/wire/episode_chunks.h"
@@ -19,7 +21,7 @@ namespace gw::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-namespace wire = gw::rl::v1;
+namespace wire = gw::rl::v2;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -36,6 +38,7 @@ struct ActorInfo {
   wire::ActorState state = wire::ACTOR_STARTING;
   uint64_t policy_version = 0;
   float env_steps_per_s = 0;
+  uint64_t task_fingerprint = 0;  // its chunks are refused unless it is the learner's
 };
 
 struct EvaluationShare {
@@ -71,11 +74,15 @@ class LearnerNode {
   void PublishStats();
   MetricsRow PeriodMetrics(double period_s);
   void LogRefusal(const std::string& what);
+  // An actor's ActorStatus names a task other than the learner's: one error line with the
+  // fields that differ.
+  void ReportOtherTask(const wire::ActorStatus& status);
   uint64_t NewestVersion() const {
     return static_cast<uint64_t>(learner_.counters().policy_version);
   }
 
   LearnerNodeOptions o_;
+  uint64_t task_fingerprint_;
   TrainingRun run_;
   Learner& learner_;
   const EpisodeDims& dims_;
@@ -119,10 +126,11 @@ TrainingRunOptions RunOptionsFor(const LearnerNodeOptions& o) {
 
 LearnerNode::LearnerNode(const LearnerNodeOptions& o)
     : o_(o),
+      task_fingerprint_(gw::config::TaskFingerprint(o.config.task())),
       run_(RunOptionsFor(o)),
       learner_(run_.learner()),
       dims_(run_.dims()),
-      assembler_(dims_, o.config.task().max_episode_steps()),
+      assembler_(dims_, o.config.task().max_episode_steps(), task_fingerprint_),
       participant_(ParticipantFor(o.config)),
       chunk_reader_(participant_.MakeReader<wire::EpisodeChunk>()),
       status_reader_(participant_.MakeReader<wire::ActorStatus>()),
@@ -160,15 +168,17 @@ void LearnerNode::PollStatuses() {
   while (auto s = status_reader_.TakeNext()) {
     auto [it, fresh] = actors_.try_emplace(s->actor_id());
     ActorInfo& a = it->second;
-    if (fresh || a.pid != s->pid()) {
+    if (fresh || a.pid != s->pid() || a.task_fingerprint != s->task_fingerprint()) {
       spdlog::info("actor {} joined (pid {}, host {}, policy version {})", s->actor_id(), s->pid(),
                    s->hostname(), s->policy_version());
+      if (s->task_fingerprint() != task_fingerprint_) ReportOtherTask(*s);
     }
     a.last_seen = now;
     a.pid = s->pid();
     a.state = s->state();
     a.policy_version = s->policy_version();
     a.env_steps_per_s = s->env_steps_per_s();
+    a.task_fingerprint = s->task_fingerprint();
   }
   for (auto it = actors_.begin(); it != actors_.end();) {
     if (Seconds(now - it->second.last_seen) < o_.actor_lost_after_s &&
@@ -194,6 +204,20 @@ void LearnerNode::PollStatuses() {
     }
     it = actors_.erase(it);
   }
+}
+
+void LearnerNode::ReportOtherTask(const wire::ActorStatus& s) {
+  gw::config::TaskConfig theirs;
+  std::string differences = "its task text cannot be read";
+  if (google::protobuf::TextFormat::ParseFromString(s.task_config(), &theirs)) {
+    differences = gw::config::TaskDifferences(o_.config.task(), theirs);
+    if (differences.empty()) differences = "no field differs in its text (a different build?)";
+  }
+  spdlog::error(
+      "actor {} (pid {}, host {}) runs another task (fingerprint {}, the learner's {}): its "
+      "chunks are refused and it gets no evaluation episodes; learner -> actor: {}",
+      s.actor_id(), s.pid(), s.hostname(), gw::config::TaskFingerprintText(s.task_fingerprint()),
+      gw::config::TaskFingerprintText(task_fingerprint_), differences);
 }
 
 void LearnerNode::LogRefusal(const std::string& what) {
@@ -239,7 +263,9 @@ void LearnerNode::RunUpdates(Clock::duration budget) {
 void LearnerNode::PublishWeightsIfNew() {
   const auto policy = learner_.CurrentPolicy();
   if (policy->version == published_version_) return;
-  if (weights_writer_.Write(ToPolicyWeights(*policy))) published_version_ = policy->version;
+  wire::PolicyWeights weights = ToPolicyWeights(*policy);
+  weights.task_fingerprint(task_fingerprint_);
+  if (weights_writer_.Write(weights)) published_version_ = policy->version;
 }
 
 void LearnerNode::MaybeOpenRound() {
@@ -268,7 +294,10 @@ void LearnerNode::AssignEvaluation() {
   };
   std::vector<uint32_t> live;
   for (const auto& [id, a] : actors_) {
-    if (a.state != wire::ACTOR_STOPPING && a.state != wire::ACTOR_PAUSED) live.push_back(id);
+    if (a.state != wire::ACTOR_STOPPING && a.state != wire::ACTOR_PAUSED &&
+        a.task_fingerprint == task_fingerprint_) {
+      live.push_back(id);
+    }
   }
   if (open_->unassigned > 0 && !live.empty()) {
     // Spread evenly: each live actor gets its part on top of what it already has.

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "idl/config/task_fingerprint.h"
+
 namespace gw::learner {
 namespace {
 
-using gw::rl::v1::EpisodeChunk;
+using gw::rl::v2::EpisodeChunk;
 
 // Fixed fields and sequence headers of a serialised chunk, with room to spare (CDR: 4-byte
 // alignment, a length per sequence).
@@ -37,12 +39,13 @@ std::string SizeError(const char* field, size_t got, size_t want) {
 
 }  // namespace
 
-gw::rl::v1::EpisodeOutcome ToWireOutcome(EpisodeOutcome outcome) {
+gw::rl::v2::EpisodeOutcome ToWireOutcome(EpisodeOutcome outcome) {
   // The IDL's values are the learner's plus one (OUTCOME_NONE comes first).
-  return static_cast<gw::rl::v1::EpisodeOutcome>(static_cast<int>(outcome) + 1);
+  return static_cast<gw::rl::v2::EpisodeOutcome>(static_cast<int>(outcome) + 1);
 }
 
-std::vector<EpisodeChunk> SplitEpisode(const Episode& e, const EpisodeDims& dims, uint32_t actor_id,
+std::vector<EpisodeChunk> SplitEpisode(const Episode& e, const EpisodeDims& dims,
+                                       uint64_t task_fingerprint, uint32_t actor_id,
                                        uint64_t episode_id, uint64_t* next_chunk_seq,
                                        int max_chunk_bytes) {
   if (const std::string error = CheckEpisode(e, dims); !error.empty()) {
@@ -72,8 +75,9 @@ std::vector<EpisodeChunk> SplitEpisode(const Episode& e, const EpisodeDims& dims
     c.episode_id(episode_id);
     c.first_step(static_cast<uint32_t>(first));
     c.is_last(first + rows == steps);
-    c.outcome(c.is_last() ? ToWireOutcome(e.outcome) : gw::rl::v1::OUTCOME_NONE);
+    c.outcome(c.is_last() ? ToWireOutcome(e.outcome) : gw::rl::v2::OUTCOME_NONE);
     c.policy_version(static_cast<uint64_t>(e.policy_version));
+    c.task_fingerprint(task_fingerprint);
     c.observation_dim(static_cast<uint16_t>(dims.observation));
     c.goal_dim(static_cast<uint16_t>(goal_width));
     c.action_dim(static_cast<uint16_t>(dims.action));
@@ -93,10 +97,16 @@ std::vector<EpisodeChunk> SplitEpisode(const Episode& e, const EpisodeDims& dims
   return chunks;
 }
 
-EpisodeAssembler::EpisodeAssembler(const EpisodeDims& dims, int max_episode_steps)
-    : dims_(dims), max_episode_steps_(max_episode_steps) {}
+EpisodeAssembler::EpisodeAssembler(const EpisodeDims& dims, int max_episode_steps,
+                                   uint64_t task_fingerprint)
+    : dims_(dims), max_episode_steps_(max_episode_steps), task_fingerprint_(task_fingerprint) {}
 
 std::string EpisodeAssembler::Check(const EpisodeChunk& c, uint64_t newest_policy_version) const {
+  if (c.task_fingerprint() != task_fingerprint_) {
+    return "task fingerprint " + gw::config::TaskFingerprintText(c.task_fingerprint()) +
+           " is not the learner's " + gw::config::TaskFingerprintText(task_fingerprint_) +
+           " (the actor runs another task config)";
+  }
   const size_t goal_width = GoalRowWidth(dims_);
   if (c.observation_dim() != dims_.observation || c.goal_dim() != goal_width ||
       c.action_dim() != dims_.action) {
@@ -125,12 +135,12 @@ std::string EpisodeAssembler::Check(const EpisodeChunk& c, uint64_t newest_polic
     return SizeError("final_observation", c.final_observation().size(), final_obs);
   if (c.final_achieved_goal().size() != final_goal)
     return SizeError("final_achieved_goal", c.final_achieved_goal().size(), final_goal);
-  if (c.is_last() != (c.outcome() != gw::rl::v1::OUTCOME_NONE)) {
+  if (c.is_last() != (c.outcome() != gw::rl::v2::OUTCOME_NONE)) {
     return "outcome " + std::to_string(static_cast<int>(c.outcome())) +
            (c.is_last() ? " on the last chunk" : " before the last chunk");
   }
-  if (c.outcome() == gw::rl::v1::OUTCOME_SIM_ERROR) return "an episode the simulator failed";
-  if (static_cast<int>(c.outcome()) > gw::rl::v1::OUTCOME_SIM_ERROR) {
+  if (c.outcome() == gw::rl::v2::OUTCOME_SIM_ERROR) return "an episode the simulator failed";
+  if (static_cast<int>(c.outcome()) > gw::rl::v2::OUTCOME_SIM_ERROR) {
     return "unknown outcome " + std::to_string(static_cast<int>(c.outcome()));
   }
   for (const auto* v : {&c.desired_goal(), &c.observation(), &c.achieved_goal(), &c.action(),
@@ -165,6 +175,7 @@ EpisodeAssembler::Result EpisodeAssembler::Add(const EpisodeChunk& c,
   const uint64_t expected_seq = s.next_chunk_seq;
   s.next_chunk_seq = c.chunk_seq() + 1;
   if (std::string error = Check(c, newest_policy_version); !error.empty()) {
+    if (c.task_fingerprint() != task_fingerprint_) ++counters_.chunks_of_another_task;
     return Refuse(&s, "actor " + std::to_string(c.actor_id()) + " chunk " +
                           std::to_string(c.chunk_seq()) + ": " + error);
   }

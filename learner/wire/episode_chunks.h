@@ -1,4 +1,4 @@
-// Episodes on the wire: an Episode split into gw::rl::v1::EpisodeChunks by the actor, and put
+// Episodes on the wire: an Episode split into gw::rl::v2::EpisodeChunks by the actor, and put
 // back together, per actor and with every check, by the learner.
 //
 // Goal layout on the wire: EpisodeChunk carries one goal block per step, goal_dim wide. A
@@ -10,7 +10,8 @@
 // Every chunk holds at least one row; the last one (is_last) carries the outcome and the state
 // after the last action. Chunks stay within max_chunk_bytes of serialised payload.
 //
-// EpisodeAssembler (learner side) accepts a chunk only if it is well formed (dimensions, array
+// EpisodeAssembler (learner side) accepts a chunk only if it is of the learner's task (the same
+// task fingerprint) and well formed (dimensions, array
 // sizes, finite values, actions in [-1, 1], outcome only on the last chunk, at most
 // max_episode_steps rows, a policy version the learner has published) and continues the
 // actor's sequence: chunk_seq one more than the actor's previous chunk, first_step where the
@@ -34,15 +35,18 @@ namespace gw::learner {
 
 // Splits `episode` into chunks numbered from *next_chunk_seq (advanced past them). Throws
 // std::invalid_argument if the episode does not fit `dims` or a single row exceeds the budget.
-std::vector<gw::rl::v1::EpisodeChunk> SplitEpisode(const Episode& episode, const EpisodeDims& dims,
-                                                   uint32_t actor_id, uint64_t episode_id,
-                                                   uint64_t* next_chunk_seq, int max_chunk_bytes);
+// Every chunk carries `task_fingerprint` (gw::config::TaskFingerprint of the actor's task).
+std::vector<gw::rl::v2::EpisodeChunk> SplitEpisode(const Episode& episode, const EpisodeDims& dims,
+                                                   uint64_t task_fingerprint, uint32_t actor_id,
+                                                   uint64_t episode_id, uint64_t* next_chunk_seq,
+                                                   int max_chunk_bytes);
 
-gw::rl::v1::EpisodeOutcome ToWireOutcome(EpisodeOutcome outcome);
+gw::rl::v2::EpisodeOutcome ToWireOutcome(EpisodeOutcome outcome);
 
 struct AssemblerCounters {
   int64_t chunks_accepted = 0;
-  int64_t chunks_rejected = 0;  // malformed or out of sequence
+  int64_t chunks_rejected = 0;         // malformed, out of sequence, or of another task
+  int64_t chunks_of_another_task = 0;  // of those, the ones whose task fingerprint differs
   int64_t chunks_skipped = 0;   // the rest of an episode begun before the learner listened
   int64_t episodes_completed = 0;
   int64_t episodes_dropped = 0;  // unfinished episodes discarded (gap, restart, lost actor)
@@ -50,7 +54,8 @@ struct AssemblerCounters {
 
 class EpisodeAssembler {
  public:
-  EpisodeAssembler(const EpisodeDims& dims, int max_episode_steps);
+  // Chunks must carry `task_fingerprint`, the learner's (gw::config::TaskFingerprint).
+  EpisodeAssembler(const EpisodeDims& dims, int max_episode_steps, uint64_t task_fingerprint);
 
   struct Result {
     std::optional<Episode> episode;  // set when this chunk completed one
@@ -58,7 +63,7 @@ class EpisodeAssembler {
     std::string dropped;             // why an unfinished episode was dropped, if one was
   };
   // newest_policy_version: the highest version the learner has published.
-  Result Add(const gw::rl::v1::EpisodeChunk& chunk, uint64_t newest_policy_version);
+  Result Add(const gw::rl::v2::EpisodeChunk& chunk, uint64_t newest_policy_version);
   // The actor is gone (lost liveliness): its unfinished episode is discarded. True if there
   // was one.
   bool DropActor(uint32_t actor_id);
@@ -79,12 +84,13 @@ class EpisodeAssembler {
     uint64_t next_chunk_seq = 0;
     std::optional<Partial> partial;
   };
-  std::string Check(const gw::rl::v1::EpisodeChunk& chunk, uint64_t newest_policy_version) const;
+  std::string Check(const gw::rl::v2::EpisodeChunk& chunk, uint64_t newest_policy_version) const;
   Result Refuse(ActorStream* stream, std::string error);
-  Episode Finish(const Partial& partial, const gw::rl::v1::EpisodeChunk& last) const;
+  Episode Finish(const Partial& partial, const gw::rl::v2::EpisodeChunk& last) const;
 
   EpisodeDims dims_;
   int max_episode_steps_;
+  uint64_t task_fingerprint_;
   std::map<uint32_t, ActorStream> streams_;
   AssemblerCounters counters_;
 };

@@ -35,12 +35,12 @@ std::vector<int> ParseLayoutId(const std::string& id) {
   return widths.size() >= 2 ? widths : std::vector<int>{};
 }
 
-std::vector<gw::rl::v1::TensorLayout> Tensors(const MlpShape& shape) {
-  std::vector<gw::rl::v1::TensorLayout> tensors;
+std::vector<gw::rl::v2::TensorLayout> Tensors(const MlpShape& shape) {
+  std::vector<gw::rl::v2::TensorLayout> tensors;
   const std::vector<int> w = shape.Widths();
   uint32_t offset = 0;
   for (size_t l = 0; l + 1 < w.size(); ++l) {
-    gw::rl::v1::TensorLayout weight, bias;
+    gw::rl::v2::TensorLayout weight, bias;
     weight.name("actor/" + std::to_string(l) + "/weight");
     weight.shape({static_cast<uint32_t>(w[l]), static_cast<uint32_t>(w[l + 1])});
     weight.offset(offset);
@@ -55,7 +55,7 @@ std::vector<gw::rl::v1::TensorLayout> Tensors(const MlpShape& shape) {
   return tensors;
 }
 
-bool SameTensor(const gw::rl::v1::TensorLayout& a, const gw::rl::v1::TensorLayout& b) {
+bool SameTensor(const gw::rl::v2::TensorLayout& a, const gw::rl::v2::TensorLayout& b) {
   return a.name() == b.name() && a.shape() == b.shape() && a.offset() == b.offset();
 }
 
@@ -67,8 +67,8 @@ VectorF FromVector(const std::vector<float>& v) {
   return Eigen::Map<const VectorF>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-gw::rl::v1::Normalizer ToNormalizer(const VectorF& mean, const VectorF& std, float clip) {
-  gw::rl::v1::Normalizer n;
+gw::rl::v2::Normalizer ToNormalizer(const VectorF& mean, const VectorF& std, float clip) {
+  gw::rl::v2::Normalizer n;
   n.mean(ToVector(mean));
   n.stddev(ToVector(std));
   n.clip(clip);
@@ -77,8 +77,8 @@ gw::rl::v1::Normalizer ToNormalizer(const VectorF& mean, const VectorF& std, flo
 
 }  // namespace
 
-gw::rl::v1::PolicyWeights ToPolicyWeights(const PolicySnapshot& s) {
-  gw::rl::v1::PolicyWeights w;
+gw::rl::v2::PolicyWeights ToPolicyWeights(const PolicySnapshot& s) {
+  gw::rl::v2::PolicyWeights w;
   w.version(static_cast<uint64_t>(s.version));
   w.learner_updates(static_cast<uint64_t>(s.learner_updates));
   w.layout_id(LayoutId(s.actor_shape));
@@ -92,7 +92,7 @@ gw::rl::v1::PolicyWeights ToPolicyWeights(const PolicySnapshot& s) {
   return w;
 }
 
-std::string FromPolicyWeights(const gw::rl::v1::PolicyWeights& w, PolicySnapshot* snapshot) {
+std::string FromPolicyWeights(const gw::rl::v2::PolicyWeights& w, PolicySnapshot* snapshot) {
   if (gw::dds::PolicyWeightsCrc(w) != w.crc32()) return "CRC-32 of the parameters does not match";
   const std::vector<int> widths = ParseLayoutId(w.layout_id());
   if (widths.empty()) return "unknown layout id '" + w.layout_id() + "'";

@@ -1,4 +1,4 @@
-// PolicySnapshot <-> gw::rl::v1::PolicyWeights: the actor network as the learner publishes it.
+// PolicySnapshot <-> gw::rl::v2::PolicyWeights: the actor network as the learner publishes it.
 //
 // layout_id names the architecture the receiver must build: "gwnav-mlp-tanh:<w0>-<w1>-...-<wL>"
 // (layer widths, input first). layout lists every tensor: "actor/<l>/weight" with shape
@@ -14,10 +14,10 @@
 
 namespace gw::learner {
 
-gw::rl::v1::PolicyWeights ToPolicyWeights(const PolicySnapshot& snapshot);
+gw::rl::v2::PolicyWeights ToPolicyWeights(const PolicySnapshot& snapshot);
 
 // Fills *snapshot from a received sample. Returns what is wrong (CRC, layout, sizes, or what
 // CheckSnapshot finds), empty if the sample is usable; *snapshot is only written when it is.
-std::string FromPolicyWeights(const gw::rl::v1::PolicyWeights& weights, PolicySnapshot* snapshot);
+std::string FromPolicyWeights(const gw::rl::v2::PolicyWeights& weights, PolicySnapshot* snapshot);
 
 }  // namespace gw::learner

@@ -15,6 +15,7 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/process_config.h"
 #include "idl/config/config_loader.h"
+#include "idl/config/task_fingerprint.h"
 #include "idl/dds/participant.h"
 #include "learner/learning/learner.h"
 #include "learner/wire/episode_chunks.h"
@@ -24,7 +25,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using gw::learner::VectorF;
-namespace wire = gw::rl::v1;
+namespace wire = gw::rl::v2;
 
 }  // namespace
 
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
     VectorF low, high;
     gw::learner::TaskActionLimits(config.task(), &low, &high);
     gw::learner::Learner learner(config, dims, low, high);
-    gw::learner::EpisodeAssembler assembler(dims, config.task().max_episode_steps());
+    const uint64_t task = gw::config::TaskFingerprint(config.task());
+    gw::learner::EpisodeAssembler assembler(dims, config.task().max_episode_steps(), task);
 
     gw::dds::ParticipantOptions options;
     options.domain_id = static_cast<uint32_t>(cli.GetInt("domain", 0, 232));
@@ -62,8 +64,8 @@ int main(int argc, char** argv) {
     std::vector<wire::EpisodeChunk> templates;
     for (int i = 0; i < 16; ++i) {
       uint64_t seq = 0;
-      templates.push_back(gw::learner::SplitEpisode(gw::bench::RandomEpisode(dims, 300), dims, 0, 0,
-                                                    &seq, 60000)[0]);
+      templates.push_back(gw::learner::SplitEpisode(gw::bench::RandomEpisode(dims, 300), dims, task,
+                                                    0, 0, &seq, 60000)[0]);
     }
     std::atomic<bool> stop{false};
     std::thread flood([&] {

@@ -66,7 +66,7 @@ double Percentile(std::vector<double> values, double q) {
 
 int RunChunkWriter(int domain, const std::string& transport, int id, double seconds) {
   gw::dds::Participant participant(Options(domain, transport, "chunk_writer" + std::to_string(id)));
-  auto writer = participant.MakeWriter<gw::rl::v1::EpisodeChunk>();
+  auto writer = participant.MakeWriter<gw::rl::v2::EpisodeChunk>();
   if (!writer.WaitForMatchedReaders(1, 30s)) return 1;
   auto chunk = t::MakeEpisodeChunk(static_cast<uint64_t>(id), kChunkSteps);
   chunk.actor_id(static_cast<uint32_t>(id));
@@ -84,13 +84,13 @@ int RunChunkWriter(int domain, const std::string& transport, int id, double seco
 int RunWeightsReader(int domain, const std::string& transport, int id, int count) {
   gw::dds::Participant participant(
       Options(domain, transport, "weights_reader" + std::to_string(id)));
-  auto reader = participant.MakeReader<gw::rl::v1::PolicyWeights>();
+  auto reader = participant.MakeReader<gw::rl::v2::PolicyWeights>();
   std::cout << "ready" << std::endl;
   const auto give_up = Clock::now() + 60s;
   int received = 0;
   while (received < count && Clock::now() < give_up && !gw::deploy::ShutdownSignal::Requested()) {
     if (!reader.WaitForData(200ms)) continue;
-    gw::rl::v1::PolicyWeights weights;
+    gw::rl::v2::PolicyWeights weights;
     int64_t source_ns = 0;
     while (auto sample = reader.TakeNext(&source_ns)) {
       const int64_t now_ns = NowRealtimeNs();
@@ -120,7 +120,7 @@ std::vector<std::string> ChildBase(const std::string& self, int domain, const st
 ChunkFigures MeasureChunks(const std::string& self, const std::string& dir, int domain,
                            const std::string& transport, int writers, double window_s) {
   gw::dds::Participant participant(Options(domain, transport, "chunk_reader"));
-  auto reader = participant.MakeReader<gw::rl::v1::EpisodeChunk>();
+  auto reader = participant.MakeReader<gw::rl::v2::EpisodeChunk>();
   const double warmup_s = 1.0;
   std::vector<std::unique_ptr<t::ChildProcess>> children;
   for (int i = 0; i < writers; ++i) {
@@ -135,7 +135,7 @@ ChunkFigures MeasureChunks(const std::string& self, const std::string& dir, int 
   }
   // Wait for the first chunk, skip the warm-up, then count a fixed window.
   reader.WaitForData(30s);
-  std::vector<gw::rl::v1::EpisodeChunk> batch;
+  std::vector<gw::rl::v2::EpisodeChunk> batch;
   const auto start =
       Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(warmup_s * 1000));
   const auto end = start + std::chrono::milliseconds(static_cast<int64_t>(window_s * 1000));
@@ -171,7 +171,7 @@ WeightsFigures MeasureWeights(const std::string& self, const std::string& dir, i
                               const std::string& transport, int readers, int count,
                               size_t floats) {
   gw::dds::Participant participant(Options(domain, transport, "weights_writer"));
-  auto writer = participant.MakeWriter<gw::rl::v1::PolicyWeights>();
+  auto writer = participant.MakeWriter<gw::rl::v2::PolicyWeights>();
   std::vector<std::unique_ptr<t::ChildProcess>> children;
   for (int i = 0; i < readers; ++i) {
     auto args = ChildBase(self, domain, transport);

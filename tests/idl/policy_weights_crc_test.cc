@@ -5,7 +5,7 @@
 namespace {
 
 TEST(PolicyWeightsCrc, ChangesWithOneFlippedParameter) {
-  gw::rl::v1::PolicyWeights weights;
+  gw::rl::v2::PolicyWeights weights;
   weights.parameters({1.0f, 2.0f, 3.0f});
   const uint32_t crc = gw::dds::PolicyWeightsCrc(weights);
   weights.parameters()[1] = 2.0000002f;

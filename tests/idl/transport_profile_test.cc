@@ -85,7 +85,7 @@ TEST(TransportProfile, DomainAbove232IsRefused) {
 
 TEST(TransportProfile, UnknownEndpointProfileIsRefused) {
   Participant participant(Options("loopback", "x"));
-  EXPECT_THROW(participant.MakeWriter<gw::rl::v1::TrainingStats>("no_such_writer"),
+  EXPECT_THROW(participant.MakeWriter<gw::rl::v2::TrainingStats>("no_such_writer"),
                gw::dds::DdsError);
 }
 

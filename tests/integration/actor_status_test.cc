@@ -16,7 +16,7 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace t = gw::testing;
-using gw::rl::v1::ActorStatus;
+using gw::rl::v2::ActorStatus;
 
 template <class Pred>
 bool Eventually(std::chrono::milliseconds timeout, Pred pred) {

@@ -21,6 +21,7 @@
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
 #include "idl/config/learner.pb.h"
+#include "idl/config/task_fingerprint.h"
 #include "idl/dds/participant.h"
 #include "tests/support/child_process.h"
 
@@ -28,7 +29,7 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace t = gw::testing;
-namespace wire = gw::rl::v1;
+namespace wire = gw::rl::v2;
 
 std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + name; }
 std::string Source(const std::string& rel) {
@@ -87,6 +88,7 @@ class DistributedTraining : public ::testing::Test {
     learner.set_publish_weights_every_updates(5);
     learner.set_stats_period_s(0.25);
     actor.set_status_period_s(0.2);
+    learner_task_fingerprint_ = gw::config::TaskFingerprint(learner.task());
     std::ofstream(dir_ + "/learner.pbtxt") << gw::config::ConfigToText(learner);
     std::ofstream(dir_ + "/actor.pbtxt") << gw::config::ConfigToText(actor);
 
@@ -117,6 +119,7 @@ class DistributedTraining : public ::testing::Test {
   }
 
   std::string dir_, run_;
+  uint64_t learner_task_fingerprint_ = 0;
   std::unique_ptr<gw::dds::Participant> participant_;
   std::optional<gw::dds::Reader<wire::TrainingStats>> stats_reader_;
   std::optional<gw::dds::Reader<wire::ActorStatus>> status_reader_;
@@ -178,7 +181,8 @@ TEST_F(DistributedTraining, FlowFaultsAndResume) {
     bad.actor_id(77);
     bad.is_last(true);
     bad.outcome(wire::OUTCOME_SUCCESS);
-    bad.observation_dim(3);  // the task has 37
+    bad.task_fingerprint(learner_task_fingerprint_);  // of the right task, but malformed
+    bad.observation_dim(3);                           // the task has 37
     bad.goal_dim(5);
     bad.action_dim(2);
     bad.num_steps(1);
@@ -283,6 +287,52 @@ TEST_F(DistributedTraining, FlowFaultsAndResume) {
   EXPECT_EQ(learner->WaitExit(60s), 0) << learner->Output();
   EXPECT_TRUE(std::filesystem::exists(run_ + "/policy.onnx"));
   EXPECT_TRUE(std::filesystem::exists(run_ + "/learning_curve.png"));
+}
+
+// An actor whose task config differs from the learner's (here: a 20 mm success radius against
+// 15 mm, which would make its outcomes and the learner's HER rewards disagree) is told apart
+// by the task fingerprint: the learner logs the field that differs, refuses and counts every
+// chunk of it and gives it no evaluation episodes; the actor refuses the learner's weights. An
+// actor of the same task trains on beside it.
+TEST_F(DistributedTraining, AnActorOfAnotherTaskIsRefusedAndNamed) {
+  gw::config::ActorWorkerConfig other;
+  gw::config::LoadConfigFile(dir_ + "/actor.pbtxt", &other);
+  ASSERT_EQ(other.task().success_radius_mm(), 15.0) << "the default this test reads as 15";
+  other.mutable_task()->set_success_radius_mm(20);
+  std::ofstream(dir_ + "/other_task_actor.pbtxt") << gw::config::ConfigToText(other);
+
+  auto eval_reader = participant_->MakeReader<wire::EvalResult>();
+  auto same = StartActor(0, "same_task_actor.log");
+  auto different = std::make_unique<t::ChildProcess>(
+      std::vector<std::string>{Bin("gw-actor"), "--config", dir_ + "/other_task_actor.pbtxt",
+                               "--domain", std::to_string(t::TestDomain()), "--actor-id", "1"},
+      dir_ + "/other_task_actor.log");
+  auto learner = StartLearner(false, "learner.log");
+
+  EXPECT_TRUE(Eventually(60s, [&] {
+    return learner->Output().find("success_radius_mm: 15 -> 20") != std::string::npos;
+  })) << learner->Output();
+  EXPECT_NE(learner->Output().find("actor 1 (pid"), std::string::npos) << learner->Output();
+  ASSERT_TRUE(Eventually(60s, [&] {
+    Poll();
+    return stats_.chunks_rejected() >= 1 && stats_.episodes() >= 3 && stats_.eval_round() >= 1;
+  })) << learner->Output();
+  EXPECT_NE(learner->Output().find("is not the learner's"), std::string::npos);
+  EXPECT_TRUE(Eventually(30s, [&] {
+    return different->Output().find("the learner runs another task") != std::string::npos;
+  })) << different->Output();
+  EXPECT_EQ(different->Output().find("first policy weights"), std::string::npos)
+      << "the actor of another task took the learner's weights";
+  // Every evaluation episode went to the actor of the same task.
+  std::map<uint32_t, int> results_by_actor;
+  while (auto r = eval_reader.TakeNext()) ++results_by_actor[r->actor_id()];
+  EXPECT_GE(results_by_actor[0], 6);
+  EXPECT_EQ(results_by_actor.count(1), 0u);
+
+  for (auto* p : {same.get(), different.get(), learner.get()}) p->Signal(SIGTERM);
+  EXPECT_EQ(same->WaitExit(30s), 0) << same->Output();
+  EXPECT_EQ(different->WaitExit(30s), 0) << different->Output();
+  EXPECT_EQ(learner->WaitExit(60s), 0) << learner->Output();
 }
 
 }  // namespace

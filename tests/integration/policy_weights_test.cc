@@ -14,7 +14,7 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace t = gw::testing;
-using gw::rl::v1::PolicyWeights;
+using gw::rl::v2::PolicyWeights;
 
 constexpr size_t kFloats = 300000;  // 1.2 MB of parameters
 

@@ -60,7 +60,7 @@ void RunUntilStopped(std::chrono::steady_clock::time_point deadline,
 }
 
 int RunEcho(gw::dds::Participant& p, std::chrono::steady_clock::time_point deadline) {
-  using namespace gw::rl::v1;
+  using namespace gw::rl::v2;
   using namespace gw::tb::v1;
   std::vector<std::unique_ptr<EchoLane>> lanes;
   lanes.push_back(std::make_unique<TypedEcho<EpisodeChunk>>(p));
@@ -97,7 +97,7 @@ int RunDiscover(gw::dds::Participant& p, size_t expect,
 
 int RunWeights(gw::dds::Participant& p, size_t floats, uint64_t version,
                std::chrono::steady_clock::time_point deadline) {
-  auto writer = p.MakeWriter<gw::rl::v1::PolicyWeights>();
+  auto writer = p.MakeWriter<gw::rl::v2::PolicyWeights>();
   const auto weights = gw::testing::MakePolicyWeights(version, floats);
   std::cout << "ready" << std::endl;
   if (!writer.Write(weights)) {
@@ -112,7 +112,7 @@ int RunWeights(gw::dds::Participant& p, size_t floats, uint64_t version,
 
 int RunStatus(gw::dds::Participant& p, uint32_t instances,
               std::chrono::steady_clock::time_point deadline) {
-  auto writer = p.MakeWriter<gw::rl::v1::ActorStatus>();
+  auto writer = p.MakeWriter<gw::rl::v2::ActorStatus>();
   std::cout << "ready" << std::endl;
   for (uint32_t id = 0; id < instances; ++id) {
     if (!writer.Write(gw::testing::MakeActorStatus(id, id))) {

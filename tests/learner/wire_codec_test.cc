@@ -14,9 +14,12 @@
 namespace gw::learner {
 namespace {
 
-namespace wire = gw::rl::v1;
+namespace wire = gw::rl::v2;
 
 const EpisodeDims kDims{37, 2, 3, 2};
+
+// The task fingerprint both sides of these tests run (any value: they only compare it).
+constexpr uint64_t kTask = 0x5eed7a5cf00d0001ull;
 
 Episode MakeEpisode(int steps, uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -46,11 +49,11 @@ size_t SerializedBytes(const wire::EpisodeChunk& c) {
 TEST(EpisodeChunks, SplitAndReassembleIsExactAndWithinBudget) {
   const Episode e = MakeEpisode(300, 1);
   uint64_t seq = 5;
-  const auto chunks = SplitEpisode(e, kDims, 3, 11, &seq, 12000);
+  const auto chunks = SplitEpisode(e, kDims, kTask, 3, 11, &seq, 12000);
   ASSERT_GT(chunks.size(), 3u);
   EXPECT_EQ(seq, 5 + chunks.size());
   for (const auto& c : chunks) EXPECT_LE(SerializedBytes(c), 12000u);
-  EpisodeAssembler assembler(kDims, 300);
+  EpisodeAssembler assembler(kDims, 300, kTask);
   std::optional<Episode> out;
   for (size_t i = 0; i < chunks.size(); ++i) {
     auto r = assembler.Add(chunks[i], 7);
@@ -73,7 +76,7 @@ TEST(EpisodeChunks, SplitAndReassembleIsExactAndWithinBudget) {
 
 TEST(EpisodeChunks, DefaultBudgetFitsAWholeLiverEpisodeInOneDatagram) {
   uint64_t seq = 0;
-  const auto chunks = SplitEpisode(MakeEpisode(300, 2), kDims, 0, 0, &seq, 60000);
+  const auto chunks = SplitEpisode(MakeEpisode(300, 2), kDims, kTask, 0, 0, &seq, 60000);
   EXPECT_EQ(chunks.size(), 1u);
   EXPECT_LE(SerializedBytes(chunks[0]), 60000u);
 }
@@ -82,11 +85,11 @@ class AssemblerRefuses : public ::testing::Test {
  protected:
   void SetUp() override {
     uint64_t seq = 0;
-    chunks_ = SplitEpisode(MakeEpisode(100, 3), kDims, 1, 0, &seq, 6000);
+    chunks_ = SplitEpisode(MakeEpisode(100, 3), kDims, kTask, 1, 0, &seq, 6000);
     ASSERT_GE(chunks_.size(), 3u);
   }
   std::vector<wire::EpisodeChunk> chunks_;
-  EpisodeAssembler assembler_{kDims, 300};
+  EpisodeAssembler assembler_{kDims, 300, kTask};
 };
 
 TEST_F(AssemblerRefuses, AGapDropsTheEpisodeAndNothingOfItIsInserted) {
@@ -98,14 +101,14 @@ TEST_F(AssemblerRefuses, AGapDropsTheEpisodeAndNothingOfItIsInserted) {
   EXPECT_EQ(assembler_.counters().episodes_dropped, 1);
   // The actor's next episode goes through.
   uint64_t seq = chunks_.back().chunk_seq() + 1;
-  const auto next = SplitEpisode(MakeEpisode(20, 4), kDims, 1, 1, &seq, 60000);
+  const auto next = SplitEpisode(MakeEpisode(20, 4), kDims, kTask, 1, 1, &seq, 60000);
   EXPECT_TRUE(assembler_.Add(next[0], 7).episode);
 }
 
 TEST_F(AssemblerRefuses, ARestartedActorsUnfinishedEpisodeIsDropped) {
   assembler_.Add(chunks_[0], 7);
   uint64_t seq = 0;  // a new process numbers from 0
-  const auto fresh = SplitEpisode(MakeEpisode(20, 5), kDims, 1, 0, &seq, 60000);
+  const auto fresh = SplitEpisode(MakeEpisode(20, 5), kDims, kTask, 1, 0, &seq, 60000);
   const auto r = assembler_.Add(fresh[0], 7);
   EXPECT_TRUE(r.episode);
   EXPECT_NE(r.dropped.find("restarted"), std::string::npos);
@@ -124,14 +127,16 @@ TEST_F(AssemblerRefuses, ALostActorsEpisodeIsDiscarded) {
 
 TEST_F(AssemblerRefuses, MalformedChunks) {
   auto refused = [&](wire::EpisodeChunk c, const std::string& why) {
-    EpisodeAssembler a(kDims, 300);
+    EpisodeAssembler a(kDims, 300, kTask);
     const auto r = a.Add(c, 7);
     EXPECT_FALSE(r.episode);
     EXPECT_NE(r.error.find(why), std::string::npos) << r.error << " / wanted: " << why;
     EXPECT_EQ(a.counters().chunks_rejected, 1);
+    return a.counters();
   };
   uint64_t seq = 0;
-  const wire::EpisodeChunk good = SplitEpisode(MakeEpisode(10, 6), kDims, 2, 0, &seq, 60000)[0];
+  const wire::EpisodeChunk good =
+      SplitEpisode(MakeEpisode(10, 6), kDims, kTask, 2, 0, &seq, 60000)[0];
   wire::EpisodeChunk c = good;
   c.observation_dim(34);
   refused(c, "dimensions");
@@ -162,6 +167,25 @@ TEST_F(AssemblerRefuses, MalformedChunks) {
   c = good;
   c.num_steps(0);
   refused(c, "without steps");
+  c = good;
+  c.task_fingerprint(kTask ^ 1);
+  EXPECT_EQ(refused(c, "task fingerprint 5eed7a5cf00d0000 is not the learner's 5eed7a5cf00d0001")
+                .chunks_of_another_task,
+            1);
+}
+
+// A whole episode of another task, well formed in every other respect, never gets in.
+TEST(EpisodeChunks, AnEpisodeOfAnotherTaskIsRefusedWhole) {
+  uint64_t seq = 0;
+  const auto chunks = SplitEpisode(MakeEpisode(300, 9), kDims, kTask + 1, 4, 0, &seq, 12000);
+  EpisodeAssembler assembler(kDims, 300, kTask);
+  for (const auto& c : chunks) {
+    const auto r = assembler.Add(c, 7);
+    EXPECT_FALSE(r.episode);
+    EXPECT_NE(r.error.find("another task config"), std::string::npos) << r.error;
+  }
+  EXPECT_EQ(assembler.counters().chunks_of_another_task, static_cast<int64_t>(chunks.size()));
+  EXPECT_EQ(assembler.counters().episodes_completed, 0);
 }
 
 PolicySnapshot MakeSnapshot() {

@@ -31,15 +31,15 @@ class Sequence {
 
 }  // namespace
 
-gw::rl::v1::EpisodeChunk MakeEpisodeChunk(uint64_t seed, uint32_t steps) {
+gw::rl::v2::EpisodeChunk MakeEpisodeChunk(uint64_t seed, uint32_t steps) {
   Sequence s(seed);
-  gw::rl::v1::EpisodeChunk c;
+  gw::rl::v2::EpisodeChunk c;
   c.actor_id(s.U32() % 64);
   c.chunk_seq(s.Next() % 100000);
   c.episode_id(s.Next() % 10000);
   c.first_step(s.U32() % 300);
   c.is_last(true);
-  c.outcome(gw::rl::v1::OUTCOME_WRONG_BRANCH);
+  c.outcome(gw::rl::v2::OUTCOME_WRONG_BRANCH);
   c.policy_version(s.Next() % 5000);
   c.observation_dim(36);
   c.goal_dim(3);
@@ -54,24 +54,24 @@ gw::rl::v1::EpisodeChunk MakeEpisodeChunk(uint64_t seed, uint32_t steps) {
   return c;
 }
 
-gw::rl::v1::PolicyWeights MakePolicyWeights(uint64_t seed, size_t parameter_count) {
+gw::rl::v2::PolicyWeights MakePolicyWeights(uint64_t seed, size_t parameter_count) {
   Sequence s(seed);
-  gw::rl::v1::PolicyWeights w;
+  gw::rl::v2::PolicyWeights w;
   w.version(seed);
   w.learner_updates(s.Next() % 1000000);
   w.layout_id("mlp-3x256-tanh");
-  gw::rl::v1::TensorLayout layer;
+  gw::rl::v2::TensorLayout layer;
   layer.name("actor/0/weight");
   layer.shape({static_cast<uint32_t>(parameter_count), 1});
   layer.offset(0);
   w.layout({layer});
   w.parameters(s.Floats(parameter_count));
-  gw::rl::v1::Normalizer obs;
+  gw::rl::v2::Normalizer obs;
   obs.mean(s.Floats(36));
   obs.stddev(s.Floats(36));
   obs.clip(5.0f);
   w.observation_normalizer(obs);
-  gw::rl::v1::Normalizer goal;
+  gw::rl::v2::Normalizer goal;
   goal.mean(s.Floats(3));
   goal.stddev(s.Floats(3));
   goal.clip(5.0f);
@@ -82,13 +82,13 @@ gw::rl::v1::PolicyWeights MakePolicyWeights(uint64_t seed, size_t parameter_coun
   return w;
 }
 
-gw::rl::v1::ActorStatus MakeActorStatus(uint64_t seed, uint32_t actor_id) {
+gw::rl::v2::ActorStatus MakeActorStatus(uint64_t seed, uint32_t actor_id) {
   Sequence s(seed);
-  gw::rl::v1::ActorStatus a;
+  gw::rl::v2::ActorStatus a;
   a.actor_id(actor_id);
   a.hostname("host-" + std::to_string(s.U32() % 100));
   a.pid(s.U32() % 65536);
-  a.state(gw::rl::v1::ACTOR_TRAINING);
+  a.state(gw::rl::v2::ACTOR_TRAINING);
   a.policy_version(s.Next() % 1000);
   a.versions_behind(s.Next() % 5);
   a.env_steps(s.Next() % 1000000);
@@ -100,28 +100,28 @@ gw::rl::v1::ActorStatus MakeActorStatus(uint64_t seed, uint32_t actor_id) {
   return a;
 }
 
-gw::rl::v1::ActorControl MakeActorControl(uint64_t seed) {
+gw::rl::v2::ActorControl MakeActorControl(uint64_t seed) {
   Sequence s(seed);
-  gw::rl::v1::ActorControl c;
+  gw::rl::v2::ActorControl c;
   c.actor_id(s.U32() % 64);
   c.command_seq(s.Next() % 1000);
-  c.command(gw::rl::v1::CONTROL_EVALUATE);
+  c.command(gw::rl::v2::CONTROL_EVALUATE);
   c.noise_scale(s.Float());
   c.eval_episodes(10);
   c.eval_round(s.Next() % 100);
   return c;
 }
 
-gw::rl::v1::EvalResult MakeEvalResult(uint64_t seed) {
+gw::rl::v2::EvalResult MakeEvalResult(uint64_t seed) {
   Sequence s(seed);
-  gw::rl::v1::EvalResult e;
+  gw::rl::v2::EvalResult e;
   e.actor_id(s.U32() % 64);
   e.eval_round(s.Next() % 100);
   e.policy_version(s.Next() % 1000);
   e.episode_index(s.U32() % 150);
   e.target_branch("vena_hepatica_dextra_2");
   e.target_mm({s.Float() * 100, s.Float() * 100, s.Float() * 100});
-  e.outcome(gw::rl::v1::OUTCOME_SUCCESS);
+  e.outcome(gw::rl::v2::OUTCOME_SUCCESS);
   e.steps(s.U32() % 300);
   e.time_s(s.Float() * 40);
   e.final_distance_mm(s.Float() * 15);
@@ -130,9 +130,9 @@ gw::rl::v1::EvalResult MakeEvalResult(uint64_t seed) {
   return e;
 }
 
-gw::rl::v1::TrainingStats MakeTrainingStats(uint64_t seed) {
+gw::rl::v2::TrainingStats MakeTrainingStats(uint64_t seed) {
   Sequence s(seed);
-  gw::rl::v1::TrainingStats t;
+  gw::rl::v2::TrainingStats t;
   t.env_steps(s.Next() % 100000000);
   t.updates(s.Next() % 1000000);
   t.episodes(s.Next() % 100000);

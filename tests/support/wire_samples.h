@@ -10,13 +10,13 @@
 
 namespace gw::testing {
 
-gw::rl::v1::EpisodeChunk MakeEpisodeChunk(uint64_t seed, uint32_t steps = 12);
+gw::rl::v2::EpisodeChunk MakeEpisodeChunk(uint64_t seed, uint32_t steps = 12);
 // parameter_count floats, crc32 set.
-gw::rl::v1::PolicyWeights MakePolicyWeights(uint64_t seed, size_t parameter_count = 1000);
-gw::rl::v1::ActorStatus MakeActorStatus(uint64_t seed, uint32_t actor_id);
-gw::rl::v1::ActorControl MakeActorControl(uint64_t seed);
-gw::rl::v1::EvalResult MakeEvalResult(uint64_t seed);
-gw::rl::v1::TrainingStats MakeTrainingStats(uint64_t seed);
+gw::rl::v2::PolicyWeights MakePolicyWeights(uint64_t seed, size_t parameter_count = 1000);
+gw::rl::v2::ActorStatus MakeActorStatus(uint64_t seed, uint32_t actor_id);
+gw::rl::v2::ActorControl MakeActorControl(uint64_t seed);
+gw::rl::v2::EvalResult MakeEvalResult(uint64_t seed);
+gw::rl::v2::TrainingStats MakeTrainingStats(uint64_t seed);
 gw::tb::v1::FluoroFrame MakeFluoroFrame(uint64_t seed, uint16_t width = 64, uint16_t height = 48);
 gw::tb::v1::TrackingPoints MakeTrackingPoints(uint64_t seed);
 gw::tb::v1::ManipulatorCommand MakeManipulatorCommand(uint64_t seed);
