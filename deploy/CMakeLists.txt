@@ -8,6 +8,7 @@ add_library(runtime STATIC
   runtime/command_line.cc
   runtime/crc32.cc
   runtime/logging.cc
+  runtime/run_main.cc
   runtime/process_config.cc
   runtime/shutdown_signal.cc)
 target_include_directories(runtime PUBLIC ${CMAKE_SOURCE_DIR})

@@ -14,6 +14,7 @@
 #include "actor_worker/simulated/sim_wire_environment.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
+#include "deploy/runtime/run_main.h"
 #include "deploy/runtime/shutdown_signal.h"
 #include "sim_core/anatomy/vessel_file.h"
 
@@ -50,24 +51,11 @@ int main(int argc, char** argv) {
   cli.AddFlag("actor-id", "N", "this actor's id, unique in the cluster", "");
   cli.AddFlag("max-episodes", "N", "stop after N training episodes were sent", "");
   cli.AddFlag("sim-nice", "N", "nice value of the simulation thread only (0-19)", "0");
-  try {
-    if (!cli.Parse(argc, argv)) {
-      std::cout << cli.Usage();
-      return 0;
-    }
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
     const int id =
         cli.IsSet("actor-id") ? static_cast<int>(cli.GetInt("actor-id", 0, 1 << 20)) : -1;
     gw::deploy::InitLogging("gw-actor", id, cli.Get("log-level"));
     gw::deploy::ShutdownSignal::Install();
     return Run(cli);
-  } catch (const UsageError& e) {
-    std::cerr << "gw-actor: " << e.what() << "\n\n" << cli.Usage();
-    return 2;
-  } catch (const gw::config::ConfigError& e) {
-    std::cerr << "gw-actor: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "gw-actor: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

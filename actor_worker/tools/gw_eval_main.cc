@@ -19,6 +19,7 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
+#include "deploy/runtime/run_main.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
 #include "learner/learning/checkpoint.h"
@@ -101,21 +102,8 @@ int main(int argc, char** argv) {
   cli.AddFlag("seed", "S", "seed of the targets", "2022");
   cli.AddFlag("out", "DIR", "output folder (default RUN_DIR/eval)", "");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
-  try {
-    if (!cli.Parse(argc, argv)) {
-      std::cout << cli.Usage();
-      return 0;
-    }
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-eval", -1, cli.Get("log-level"));
     return Run(cli);
-  } catch (const UsageError& e) {
-    std::cerr << "gw-eval: " << e.what() << "\n\n" << cli.Usage();
-    return 2;
-  } catch (const gw::config::ConfigError& e) {
-    std::cerr << "gw-eval: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "gw-eval: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -21,6 +21,7 @@
 #include "actor_worker/task/navigation_task.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
+#include "deploy/runtime/run_main.h"
 #include "deploy/runtime/shutdown_signal.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/learner.pb.h"
@@ -107,22 +108,9 @@ int main(int argc, char** argv) {
   cli.AddFlag("max-env-steps", "N", "stop after N training env steps in total", "");
   cli.AddFlag("stop-at-success", "R", "stop once an evaluation round reaches success rate R", "");
   cli.AddFlag("progress-period-s", "S", "seconds between progress lines", "10");
-  try {
-    if (!cli.Parse(argc, argv)) {
-      std::cout << cli.Usage();
-      return 0;
-    }
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-train-local", -1, cli.Get("log-level"));
     gw::deploy::ShutdownSignal::Install();
     return Run(cli);
-  } catch (const UsageError& e) {
-    std::cerr << "gw-train-local: " << e.what() << "\n\n" << cli.Usage();
-    return 2;
-  } catch (const gw::config::ConfigError& e) {
-    std::cerr << "gw-train-local: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "gw-train-local: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -11,6 +11,7 @@
 #include "actor_worker/simulated/actor_worker_config.h"
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/process_config.h"
+#include "deploy/runtime/run_main.h"
 #include "learner/learning/learner_config.h"
 #include "manipulator_agent/manipulator_agent_config.h"
 #include "tracker/tracker_config.h"
@@ -50,11 +51,7 @@ const std::map<std::string, Role>& Roles() {
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-config", "Checks or prints a gwnav process configuration.");
   cli.AllowPositional("check|print ROLE [FILE] | roles");
-  try {
-    if (!cli.Parse(argc, argv)) {
-      std::cout << cli.Usage();
-      return 0;
-    }
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
     const auto& args = cli.positional();
     if (args.size() == 1 && args[0] == "roles") {
       for (const auto& [name, role] : Roles()) std::cout << name << "\n";
@@ -79,11 +76,5 @@ int main(int argc, char** argv) {
       std::cout << path << ": ok\n";
     }
     return 0;
-  } catch (const gw::deploy::UsageError& e) {
-    std::cerr << "gw-config: " << e.what() << "\n\n" << cli.Usage();
-    return 2;
-  } catch (const gw::config::ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "deploy/runtime/command_line.h"
+#include "deploy/runtime/run_main.h"
 #include "learner/run/learning_curve.h"
 #include "learner/run/run_directory.h"
 
@@ -32,11 +33,7 @@ int main(int argc, char** argv) {
   cli.AddFlag("out", "PNG", "the picture to write", "");
   cli.AddFlag("x", "AXIS", "wall (minutes of training) or steps (training env steps)", "wall");
   cli.AllowPositional("RUN_DIR[=LABEL] ...");
-  try {
-    if (!cli.Parse(argc, argv)) {
-      std::cout << cli.Usage();
-      return 0;
-    }
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
     if (!cli.IsSet("out")) throw gw::deploy::UsageError("--out is required");
     if (cli.positional().empty()) throw gw::deploy::UsageError("name at least one run dir");
     const std::string x = cli.Get("x");
@@ -52,11 +49,5 @@ int main(int argc, char** argv) {
          "success rate", 0, 1, 0.9},
         cli.Get("out"));
     return 0;
-  } catch (const gw::deploy::UsageError& e) {
-    std::cerr << "gw-compare-runs: " << e.what() << "\n\n" << cli.Usage();
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "gw-compare-runs: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -13,6 +13,7 @@
 
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
+#include "deploy/runtime/run_main.h"
 #include "deploy/runtime/shutdown_signal.h"
 #include "learner/learning/learner_config.h"
 #include "learner/node/learner_node.h"
@@ -65,22 +66,9 @@ int main(int argc, char** argv) {
   cli.AddFlag("max-wall-s", "S", "stop after S seconds of this invocation", "");
   cli.AddFlag("stop-at-success", "R", "stop once an evaluation round reaches success rate R", "");
   cli.AddFlag("progress-period-s", "S", "seconds between progress lines", "10");
-  try {
-    if (!cli.Parse(argc, argv)) {
-      std::cout << cli.Usage();
-      return 0;
-    }
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-learner", -1, cli.Get("log-level"));
     gw::deploy::ShutdownSignal::Install();
     return Run(cli);
-  } catch (const UsageError& e) {
-    std::cerr << "gw-learner: " << e.what() << "\n\n" << cli.Usage();
-    return 2;
-  } catch (const gw::config::ConfigError& e) {
-    std::cerr << "gw-learner: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "gw-learner: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -31,6 +31,7 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
+#include "deploy/runtime/run_main.h"
 #include "idl/config/actor_worker.pb.h"
 #include "sim_core/anatomy/vessel_file.h"
 #include "sim_core/imaging/fluoroscopy.h"
@@ -379,11 +380,7 @@ int main(int argc, char** argv) {
   cli.AddFlag("config", "FILE", "actor config whose task and sim blocks are used",
               gw::deploy::DefaultConfigPath("actor_worker"));
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
-  try {
-    if (!cli.Parse(argc, argv)) {
-      std::cout << cli.Usage();
-      return 0;
-    }
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-sim", -1, cli.Get("log-level"));
     if (cli.positional().size() != 1)
       throw UsageError("expected 'run', 'sweep', 'reach' or 'export-vessel'");
@@ -400,11 +397,5 @@ int main(int argc, char** argv) {
       return 0;
     }
     throw UsageError("unknown command '" + command + "'");
-  } catch (const UsageError& e) {
-    std::cerr << "gw-sim: " << e.what() << "\n\n" << cli.Usage();
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "gw-sim: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -232,7 +232,7 @@ TEST(GwConfigTool, ExitCodesAndMessages) {
   std::ofstream(bad) << text;
   {
     gw::testing::ChildProcess check({bin, "check", "learner", bad}, dir + "/out1.txt");
-    EXPECT_EQ(check.WaitExit(std::chrono::seconds(20)), 1);
+    EXPECT_EQ(check.WaitExit(std::chrono::seconds(20)), 2) << "a config error";
     EXPECT_NE(check.Output().find(bad + ":" + std::to_string(LineOf(text, "capacity: -5")) +
                                   ":3: replay.capacity must be > 0, got -5"),
               std::string::npos)

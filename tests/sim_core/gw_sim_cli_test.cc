@@ -173,6 +173,14 @@ TEST(GwSimCli, BadActionFileNamesTheLine) {
                           dir + "/log3.txt");
   EXPECT_EQ(unknown.WaitExit(60s), 1);
   EXPECT_NE(unknown.Output().find("no_such_wire"), std::string::npos) << unknown.Output();
+  // A bad config file is a configuration error: exit 2, as for every gwnav executable.
+  std::ofstream(dir + "/bad_config.pbtxt") << "task { success_radius_mm: -1 }\n";
+  t::ChildProcess bad_config(
+      {GwSim(), "run", "--config", dir + "/bad_config.pbtxt", "--out", dir + "/out"},
+      dir + "/log4.txt");
+  EXPECT_EQ(bad_config.WaitExit(60s), 2) << bad_config.Output();
+  EXPECT_NE(bad_config.Output().find("gw-sim: " + dir + "/bad_config.pbtxt:1:"), std::string::npos)
+      << bad_config.Output();
   std::filesystem::remove_all(dir);
 }
 
