@@ -11,17 +11,20 @@
 #
 # up runs in the foreground: it starts the learner and the actors (defaults: 15 actors, the
 # built-in porcine liver model of deploy/config/*.pbtxt, run dir runs/cluster-<time>, domain 0),
-# restarts a process that dies with a back-off (1 s doubling to 30 s), keeps one log per
-# process in D/logs/, and prints a status line every 5 s. A run dir that already holds
-# checkpoints is resumed. Ctrl-C (or `down` from another shell) stops it cleanly: SIGTERM to
-# every process, the learner's final checkpoint, no process and no /dev/shm file left behind.
+# restarts a process that dies with a back-off (1 s doubling to 30 s, back to 1 s once the
+# process has run for 60 s), keeps one log per process in D/logs/, and prints a status line
+# every 5 s. A run dir that already holds checkpoints is resumed. Ctrl-C (or `down` from
+# another shell) stops it cleanly: SIGTERM to every process, the learner's final checkpoint
+# (down waits for it), no process and no /dev/shm file left behind. Pid files
+# (D/cluster/*.pid) hold "PID START_TIME": a pid is signalled only while the process with that
+# pid is the one that was started, so a stale file never hits another process.
 # Exit codes: 0 stopped cleanly, 1 a process could not be started or stopped, 2 usage.
 set -euo pipefail
 
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin_dir=${GWNAV_BIN_DIR:-$repo_root/build/bin}
 
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die_usage() { echo "cluster.sh: $*" >&2; usage >&2; exit 2; }
 log() { printf '[cluster %s] %s\n' "$(date +%H:%M:%S)" "$*"; }
 
@@ -37,15 +40,25 @@ domain=0
 max_wall_s=""
 stop_at_success=""
 follow=0
+# The value of flag $1, which must follow it ($2 is "" when it is missing).
+value_of() {
+  [[ $# -ge 2 && -n "$2" && "$2" != --* ]] || die_usage "$1 expects a value"
+  printf '%s' "$2"
+}
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --actors) actors=${2:-}; shift 2 ;;
-    --config) config=${2:-}; shift 2 ;;
-    --actor-config) actor_config=${2:-}; shift 2 ;;
-    --run-dir) run_dir=${2:-}; shift 2 ;;
-    --domain) domain=${2:-}; shift 2 ;;
-    --max-wall-s) max_wall_s=${2:-}; shift 2 ;;
-    --stop-at-success) stop_at_success=${2:-}; shift 2 ;;
+    --actors|--config|--actor-config|--run-dir|--domain|--max-wall-s|--stop-at-success)
+      value=$(value_of "$@") || exit 2
+      case "$1" in
+        --actors) actors=$value ;;
+        --config) config=$value ;;
+        --actor-config) actor_config=$value ;;
+        --run-dir) run_dir=$value ;;
+        --domain) domain=$value ;;
+        --max-wall-s) max_wall_s=$value ;;
+        --stop-at-success) stop_at_success=$value ;;
+      esac
+      shift 2 ;;
     --follow) follow=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) die_usage "unknown argument '$1'" ;;
@@ -57,8 +70,30 @@ done
 [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]] ||
   die_usage "--domain expects an integer in 0..232, got '$domain'"
 
+# How long `up` gives the actors and then the learner (its final checkpoint and export) to stop
+# after SIGTERM; `down` waits for both and a margin before it signals anything itself.
+actor_stop_s=20
+learner_stop_s=120
+
 alive() { [[ -n "${1:-}" ]] && kill -0 "$1" 2>/dev/null; }
-pid_of() { [[ -f "$1" ]] && cat "$1" || true; }
+# The start time of process $1 in clock ticks since boot (/proc/PID/stat field 22), or "".
+start_time() {
+  local stat
+  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 0
+  stat=${stat##*) }           # the fields after the command name, which may hold spaces
+  set -- $stat
+  printf '%s' "${20}"         # field 22 of the whole line is field 20 after the name
+}
+record_pid() { echo "$1 $(start_time "$1")" > "$2"; }  # record_pid PID FILE
+# The pid a pid file records, if that process still runs and is the one recorded; else "".
+pid_of() {
+  [[ -f "$1" ]] || return 0
+  local pid started
+  read -r pid started < "$1" || true
+  [[ "$pid" =~ ^[0-9]+$ ]] || return 0
+  [[ -n "$started" && "$(start_time "$pid")" == "$started" ]] && printf '%s' "$pid"
+  return 0
+}
 
 # ---- down / status / logs: act on a running (or finished) cluster's run dir ----------------
 need_run_dir() {
@@ -94,11 +129,19 @@ case "$command" in
     if alive "$supervisor"; then
       log "stopping the cluster of $run_dir (supervisor pid $supervisor)"
       kill -TERM "$supervisor"
-      for _ in $(seq 1 600); do alive "$supervisor" || break; sleep 0.1; done
+      # The supervisor stops the actors, then waits for the learner's final checkpoint.
+      deadline=$((SECONDS + actor_stop_s + learner_stop_s + 10))
+      while alive "$supervisor" && (( SECONDS < deadline )); do sleep 0.2; done
     fi
-    # Whatever the supervisor left (it was killed, or it is stuck).
-    mapfile -t left < <(cat "$run_dir"/cluster/*.pid 2>/dev/null || true)
-    stop_pids 30 "${left[@]}"
+    # Whatever the supervisor left (it was killed, or it is stuck): only processes that are
+    # still the ones the pid files recorded.
+    left=()
+    for f in "$run_dir"/cluster/*.pid; do
+      [[ -f "$f" ]] || continue
+      p=$(pid_of "$f")
+      if [[ -n "$p" ]]; then left+=("$p"); else log "$(basename "$f"): not running"; fi
+    done
+    stop_pids "$learner_stop_s" "${left[@]}"
     rm -f "$run_dir"/cluster/*.pid
     clean_shm
     log "stopped"
@@ -112,7 +155,7 @@ case "$command" in
     n=0; up=0
     for f in "$run_dir"/cluster/actor-*.pid; do
       [[ -f "$f" ]] || continue
-      n=$((n + 1)); alive "$(cat "$f")" && up=$((up + 1))
+      n=$((n + 1)); alive "$(pid_of "$f")" && up=$((up + 1))
     done
     echo "actors: $up of $n running"
     if [[ -f "$run_dir/metrics.csv" ]]; then
@@ -143,7 +186,7 @@ actor_config=$(cd "$(dirname "$actor_config")" && pwd)/$(basename "$actor_config
 
 old=$(pid_of "$run_dir/cluster/supervisor.pid")
 if alive "$old"; then echo "cluster.sh: a cluster already runs in $run_dir (pid $old)" >&2; exit 1; fi
-echo $$ > "$run_dir/cluster/supervisor.pid"
+record_pid $$ "$run_dir/cluster/supervisor.pid"
 
 # Catch a config error before anything starts (both print file:line:col messages). The
 # actors' effective config goes into the run dir (the learner writes its own, config.pbtxt), so
@@ -159,13 +202,16 @@ learner_args=(--config "$config" --domain "$domain" --progress-period-s 5)
 
 has_checkpoint() { compgen -G "$run_dir/checkpoints/*.gwck" >/dev/null; }
 
-declare -A pid backoff next_start
+declare -A pid backoff next_start started_at
+# A process that has run this long is stable: its next restart waits 1 s again.
+stable_after_s=${GWNAV_CLUSTER_STABLE_S:-60}
 start_learner() {
   local mode=(--run-dir "$run_dir")
   has_checkpoint && mode=(--resume "$run_dir")
   "$bin_dir/gw-learner" "${learner_args[@]}" "${mode[@]}" >>"$run_dir/logs/learner.log" 2>&1 &
   pid[learner]=$!
-  echo "${pid[learner]}" > "$run_dir/cluster/learner.pid"
+  started_at[learner]=$SECONDS
+  record_pid "${pid[learner]}" "$run_dir/cluster/learner.pid"
   log "learner started (pid ${pid[learner]}, ${mode[0]} $run_dir)"
 }
 start_actor() {
@@ -176,7 +222,8 @@ start_actor() {
   "$bin_dir/gw-actor" --config "$actor_config" --domain "$domain" --actor-id "$i" --sim-nice 10 \
     >>"$run_dir/logs/actor-$i.log" 2>&1 &
   pid[actor-$i]=$!
-  echo "${pid[actor-$i]}" > "$run_dir/cluster/actor-$i.pid"
+  started_at[actor-$i]=$SECONDS
+  record_pid "${pid[actor-$i]}" "$run_dir/cluster/actor-$i.pid"
 }
 
 stopping=0
@@ -185,8 +232,8 @@ shutdown() {
   log "stopping: SIGTERM to the actors and the learner (final checkpoint)"
   local actor_pids=() k
   for k in "${!pid[@]}"; do [[ $k == actor-* ]] && actor_pids+=("${pid[$k]}"); done
-  stop_pids 20 "${actor_pids[@]}"
-  stop_pids 120 "${pid[learner]:-}"
+  stop_pids "$actor_stop_s" "${actor_pids[@]}"
+  stop_pids "$learner_stop_s" "${pid[learner]:-}"
   rm -f "$run_dir"/cluster/*.pid
   clean_shm
   log "stopped; resume with: deploy/cluster.sh up --run-dir $run_dir"
@@ -200,17 +247,26 @@ for ((i = 0; i < actors; i++)); do start_actor "$i"; backoff[actor-$i]=1; next_s
 backoff[learner]=1; next_start[learner]=0
 log "$actors actors started"
 
+# The columns of metrics.csv's newest row by header name, as "name=value" lines.
+metrics_fields() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) name[i] = $i; next }
+           { last = $0 }
+           END { if (last == "") exit; n = split(last, v, ",");
+                 for (i = 1; i <= n; ++i) print name[i] "=" v[i] }' "$run_dir/metrics.csv" 2>/dev/null
+}
+
 status_line() {
   local live=0 k
   for k in "${!pid[@]}"; do [[ $k == actor-* ]] && alive "${pid[$k]}" && live=$((live + 1)); done
-  local row
-  row=$(tail -n 1 "$run_dir/metrics.csv" 2>/dev/null || true)
-  if [[ -z "$row" || "$row" == wall_s* ]]; then
+  local -A m=()
+  local line
+  while IFS= read -r line; do m[${line%%=*}]=${line#*=}; done < <(metrics_fields)
+  if [[ -z "${m[training_env_steps]:-}" ]]; then
     log "actors $live/$actors running | learner starting"
     return
   fi
-  # metrics.csv: wall_s,training_env_steps,...,env_steps_per_s(7),updates_per_s(8),...,eval(13)
-  IFS=, read -r wall steps _ episodes updates replay sps ups _ _ _ train eval _ <<<"$row"
+  local steps=${m[training_env_steps]} sps=${m[env_steps_per_s]:-?} updates=${m[updates]:-?}
+  local ups=${m[updates_per_s]:-?} replay=${m[replay_transitions]:-?} eval=${m[eval_success_rate]:--1}
   local eval_text="-"
   [[ "$eval" != -1* ]] && eval_text=$(awk -v e="$eval" 'BEGIN { printf "%.1f %%", 100 * e }')
   log "$(printf 'success %s | env steps %s (%s/s) | updates %s (%s/s) | replay %s | actors %d/%d' \
@@ -222,7 +278,13 @@ while true; do
   now=$SECONDS
   for k in "${!pid[@]}"; do
     [[ -z "${pid[$k]}" ]] && continue  # waiting for its restart
-    alive "${pid[$k]}" && continue
+    if alive "${pid[$k]}"; then
+      if (( ${backoff[$k]} > 1 && now - ${started_at[$k]} >= stable_after_s )); then
+        backoff[$k]=1
+        log "$k has run ${stable_after_s} s: its restart back-off is 1 s again"
+      fi
+      continue
+    fi
     (( stopping )) && continue
     rc=0; wait "${pid[$k]}" 2>/dev/null || rc=$?
     if [[ $k == learner && $rc -eq 0 ]]; then
