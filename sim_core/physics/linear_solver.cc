@@ -34,6 +34,32 @@ class LapackBandSolver : public LinearSolver {
   std::vector<double> factor_;
 };
 
+// An LDL^T factorisation succeeds on an indefinite matrix too (D then has pivots <= 0), so the
+// sparse solvers check D to keep the contract of Solve: false unless A is positive definite,
+// as dpbtrf (a Cholesky) reports it.
+// (Eigen's vectorD() returns a copy, an allocation per solve: the subclasses read D in place.)
+class EigenLdlt : public Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                                               Eigen::NaturalOrdering<int>> {
+ public:
+  bool PivotsPositive() const { return this->m_diag.size() > 0 && this->m_diag.minCoeff() > 0; }
+};
+
+// CHOLMOD's simplicial LDL^T keeps D on the diagonal of its factor, the first entry of each
+// column; Eigen's wrapper keeps the factor protected, so this subclass reads it.
+class CholmodLdlt : public Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> {
+ public:
+  bool PivotsPositive() const {
+    const cholmod_factor* f = this->m_cholmodFactor;
+    if (f == nullptr || f->is_super || f->is_ll || f->itype != CHOLMOD_INT) return false;
+    const auto* column_start = static_cast<const int*>(f->p);
+    const auto* values = static_cast<const double*>(f->x);
+    for (size_t j = 0; j < f->n; ++j) {
+      if (!(values[column_start[j]] > 0)) return false;
+    }
+    return true;
+  }
+};
+
 // Both sparse solvers: the lower triangle of the band as a compressed matrix whose pattern is
 // built (and analysed) once per size; later calls only copy values and factorise.
 template <class Factorisation>
@@ -51,7 +77,7 @@ class SparseBandSolver : public LinearSolver {
       }
     }
     solver_.factorize(matrix_);
-    if (solver_.info() != Eigen::Success) return false;
+    if (solver_.info() != Eigen::Success || !solver_.PivotsPositive()) return false;
     Eigen::Map<Eigen::VectorXd>(x, n) = solver_.solve(Eigen::Map<const Eigen::VectorXd>(rhs, n));
     return solver_.info() == Eigen::Success;
   }
@@ -84,11 +110,9 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(LinearSolverKind kind, int max_n,
     case LinearSolverKind::kLapackBand:
       return std::make_unique<LapackBandSolver>(max_n, kd);
     case LinearSolverKind::kEigenLdlt:
-      return std::make_unique<SparseBandSolver<Eigen::SimplicialLDLT<
-          Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>>>("eigen_ldlt");
+      return std::make_unique<SparseBandSolver<EigenLdlt>>("eigen_ldlt");
     case LinearSolverKind::kCholmod:
-      return std::make_unique<SparseBandSolver<
-          Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>>>("cholmod");
+      return std::make_unique<SparseBandSolver<CholmodLdlt>>("cholmod");
   }
   return nullptr;
 }

@@ -9,3 +9,4 @@ gwnav_test(gw_sim_cli_test integration SOURCES gw_sim_cli_test.cc LIBS sim_core)
 add_dependencies(gw_sim_cli_test gw-sim)
 gwnav_test(step_allocation_test unit SOURCES step_allocation_test.cc
            LIBS sim_core gwnav_allocation_counter)
+gwnav_test(linear_solver_test unit SOURCES linear_solver_test.cc LIBS sim_physics)
