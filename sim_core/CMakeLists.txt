@@ -34,7 +34,9 @@ target_compile_options(sim_imaging PRIVATE ${GWNAV_WARNINGS})
 add_library(sim_physics STATIC
   physics/band_system.cc
   physics/linear_solver.cc
+  physics/contact.cc
   physics/newton_step.cc
+  physics/rod_energy.cc
   physics/sim_config.cc
   physics/simulator.cc
   physics/wire_model.cc)

@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim_core/physics/contact.h"
+#include "sim_core/physics/rod_energy.h"
 #include "sim_core/physics/rod_geometry.h"
 
 namespace gw::sim {
 namespace {
 
-// Sign of the reference twist's dependence on the edges for our conventions (edges point
-// from the tip to the base; m_i measured from the transported d1_{i-1} to d1_i about t_i).
-// Checked against finite differences of the transported frames in rod_energy_test.
-constexpr double kTwistSign = 1.0;
 constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
@@ -38,114 +36,11 @@ RodStepper::RodStepper(const WireModel& model, const VesselTree* vessel, LinearS
       normal_n_(model.num_nodes(), Vec3::Zero()),
       damping_start_(6 * model.num_nodes(), 0.0) {}
 
-// Emits every elastic residual (stretch per edge, bend x2 and twist per vertex) of the active
-// wire as emit(rows, k, dofs, J, r); J is row-major rows x k, only filled if `jacobian`.
-template <class Emit>
-void RodStepper::ElasticResiduals(int n, const std::vector<Vec3>& x,
-                                  const std::vector<double>& theta, const std::vector<Vec3>& d1s,
-                                  const std::vector<double>& ref_twist, bool jacobian,
-                                  Emit&& emit) const {
-  int dofs[BandSystem::kMaxResidualDofs];
-  double J[BandSystem::kMaxResidualRows * BandSystem::kMaxResidualDofs];
-  double r[BandSystem::kMaxResidualRows];
-  // Stretch: r = sqrt(EA / l0) (|e| - l0). The edge between the two Dirichlet nodes is fixed.
-  for (int j = 0; j + 2 < n; ++j) {
-    const Vec3 e = x[j + 1] - x[j];
-    const double l = e.norm(), l0 = model_.rest_length_mm[j];
-    const double w = std::sqrt(model_.axial_stiffness_n[j] / l0);
-    r[0] = w * (l - l0);
-    if (jacobian) {
-      const Vec3 t = e / l;
-      for (int a = 0; a < 3; ++a) {
-        dofs[a] = 4 * j + a;
-        dofs[3 + a] = 4 * (j + 1) + a;
-        J[a] = -w * t[a];
-        J[3 + a] = w * t[a];
-      }
-    }
-    emit(1, 6, dofs, J, r);
-  }
-  // Bending (both sides) and twist of a vertex as one 5-row residual over 11 DOFs:
-  // x_{i-1}, x_i, x_{i+1}, theta_{i-1}, theta_i. Bending is written in material
-  // coordinates, r = wb ((kb.m2, -kb.m1) - (k1, k2)) per adjacent edge (rows 0-1, 2-3), as in
-  // Bergou et al. 2008: invariant under rigid motions, so the stiffness damping on these
-  // residuals does not resist turning a strained wire as a whole. Row 4 is twist.
-  for (int i = 1; i + 1 < n; ++i) {
-    const Vec3 a = x[i] - x[i - 1], b = x[i + 1] - x[i];
-    const double la = a.norm(), lb_edge = b.norm();
-    Vec3 kb;
-    Mat3 dkb_da, dkb_db;
-    CurvatureBinormal(a, b, &kb, jacobian ? &dkb_da : nullptr, &dkb_db);
-    const double l0 = model_.voronoi_length_mm[i];
-    // At the clamp (the vertex onto the introducer's held edge) the wire bends on one side
-    // only: half a Voronoi cell. A full cell there makes a cantilever ~4 % too soft.
-    const double lb = i == n - 2 ? 0.5 * model_.rest_length_mm[i - 1] : l0;
-    const double wb = std::sqrt(model_.bending_stiffness_n_mm2[i] / (2.0 * lb));
-    const Eigen::Vector4d& k = model_.rest_material_curvature[i];
-    if (jacobian) {
-      for (int a3 = 0; a3 < 3; ++a3) {
-        dofs[a3] = 4 * (i - 1) + a3;
-        dofs[3 + a3] = 4 * i + a3;
-        dofs[6 + a3] = 4 * (i + 1) + a3;
-      }
-      dofs[9] = 4 * (i - 1) + 3;
-      dofs[10] = 4 * i + 3;
-      std::fill(J, J + 5 * 11, 0.0);
-    }
-    for (int side = 0; side < 2; ++side) {
-      const int j = i - 1 + side;
-      const Vec3 t = side == 0 ? Vec3(a / la) : Vec3(b / lb_edge);
-      // Reference frame re-orthogonalised to the current tangent.
-      const Vec3 d1 = (d1s[j] - d1s[j].dot(t) * t).normalized();
-      Vec3 m1, m2;
-      MaterialFrame(t, d1, theta[j], &m1, &m2);
-      r[2 * side] = wb * (kb.dot(m2) - k[2 * side]);
-      r[2 * side + 1] = wb * (-kb.dot(m1) - k[2 * side + 1]);
-      if (!jacobian) continue;
-      // kb is normal to both edges, so the frame's transport with its edge drops out:
-      // d(kb.m)/dx = m^T dkb/dx. Twist: dm1/dtheta = m2, dm2/dtheta = -m1.
-      const Eigen::RowVector3d g2a = wb * m2.transpose() * dkb_da;
-      const Eigen::RowVector3d g2b = wb * m2.transpose() * dkb_db;
-      const Eigen::RowVector3d g1a = -wb * m1.transpose() * dkb_da;
-      const Eigen::RowVector3d g1b = -wb * m1.transpose() * dkb_db;
-      double* J0 = J + (2 * side) * 11;
-      double* J1 = J + (2 * side + 1) * 11;
-      for (int col = 0; col < 3; ++col) {
-        J0[col] = -g2a[col];
-        J0[3 + col] = g2a[col] - g2b[col];
-        J0[6 + col] = g2b[col];
-        J1[col] = -g1a[col];
-        J1[3 + col] = g1a[col] - g1b[col];
-        J1[6 + col] = g1b[col];
-      }
-      J0[9 + side] = -wb * kb.dot(m1);
-      J1[9 + side] = -wb * kb.dot(m2);
-    }
-    // Twist: r = sqrt(GJ / l0) (theta_i - theta_{i-1} + reference twist m_i). With frames
-    // transported in time, m_i changes with the edges (Bergou et al. 2008, section 6):
-    // dm_i/de_{i-1} = dm_i/de_i = kTwistSign kb / (2 |e|).
-    const double wt = std::sqrt(model_.torsional_stiffness_n_mm2[i] / l0);
-    r[4] = wt * (theta[i] - theta[i - 1] + ref_twist[i]);
-    if (jacobian) {
-      const Vec3 dm_da = kTwistSign * kb / (2 * la);
-      const Vec3 dm_db = kTwistSign * kb / (2 * lb_edge);
-      double* Jr = J + 4 * 11;
-      for (int a3 = 0; a3 < 3; ++a3) {
-        Jr[a3] = -wt * dm_da[a3];
-        Jr[3 + a3] = wt * (dm_da[a3] - dm_db[a3]);
-        Jr[6 + a3] = wt * dm_db[a3];
-      }
-      Jr[9] = -wt;
-      Jr[10] = wt;
-    }
-    emit(5, 11, dofs, J, r);
-  }
-}
-
 double RodStepper::ElasticEnergy(const RodState& state) {
   double energy = 0;
-  ElasticResiduals(state.num_active, state.x_mm, state.theta_rad, state.d1, state.ref_twist_rad,
-                   false, [&](int rows, int, const int*, const double*, const double* r) {
+  ElasticResiduals(model_, state.num_active, state.x_mm, state.theta_rad, state.d1,
+                   state.ref_twist_rad, false,
+                   [&](int rows, int, const int*, const double*, const double* r) {
                      for (int a = 0; a < rows; ++a) energy += 0.5 * r[a] * r[a];
                    });
   return energy;
@@ -157,8 +52,9 @@ double RodStepper::ElasticGradient(const RodState& state, std::vector<double>* g
   gradient->assign(dofs_total, 0.0);
   if (hessian) hessian->assign(static_cast<size_t>(dofs_total) * dofs_total, 0.0);
   double energy = 0;
-  ElasticResiduals(state.num_active, state.x_mm, state.theta_rad, state.d1, state.ref_twist_rad,
-                   true, [&](int rows, int k, const int* dofs, const double* J, const double* r) {
+  ElasticResiduals(model_, state.num_active, state.x_mm, state.theta_rad, state.d1,
+                   state.ref_twist_rad, true,
+                   [&](int rows, int k, const int* dofs, const double* J, const double* r) {
                      for (int a = 0; a < rows; ++a) energy += 0.5 * r[a] * r[a];
                      for (int c = 0; c < k; ++c) {
                        for (int a = 0; a < rows; ++a) (*gradient)[dofs[c]] += J[a * k + c] * r[a];
@@ -175,7 +71,7 @@ double RodStepper::ElasticGradient(const RodState& state, std::vector<double>* g
 
 void RodStepper::RecordDampingReference(const RodState& state) {
   int row = 0;
-  ElasticResiduals(state.num_active, x_n_, theta_n_, state.d1, state.ref_twist_rad, false,
+  ElasticResiduals(model_, state.num_active, x_n_, theta_n_, state.d1, state.ref_twist_rad, false,
                    [&](int rows, int, const int*, const double*, const double* r) {
                      for (int a = 0; a < rows; ++a) damping_start_[row++] = r[a];
                    });
@@ -207,7 +103,7 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
   const double s2 = damped ? damping_weight_ : 0.0;
   const double c = std::sqrt(1 + s2);
   int row = 0;
-  ElasticResiduals(n, x_trial_, theta_trial_, d1s, twists, full,
+  ElasticResiduals(model_, n, x_trial_, theta_trial_, d1s, twists, full,
                    [&](int rows, int k, const int* dofs, const double* J, const double* r) {
                      double e = 0;
                      double rc[BandSystem::kMaxResidualRows];
@@ -233,24 +129,7 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
                      system_.AddEnergy(e - added);
                    });
 
-  if (full) {
-    // Gauss-Newton drops a stretched edge's lateral stiffness T/|e| (I - t t^T); with a stiff
-    // EA even a tiny strain makes it comparable to bending and Newton crawls. Added where the
-    // edge is in tension (in compression it would make the Hessian indefinite).
-    for (int j = 0; j + 2 < n; ++j) {
-      const Vec3 e = x_trial_[j + 1] - x_trial_[j];
-      const double l = e.norm(), l0 = model_.rest_length_mm[j];
-      const double tension = model_.axial_stiffness_n[j] * (l - l0) / l0;
-      if (tension <= 0) continue;
-      const Vec3 t = e / l;
-      const Mat3 k = (tension / l) * (Mat3::Identity() - t * t.transpose());
-      double kk[9];
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) kk[r * 3 + c] = k(r, c);
-      }
-      system_.AddEdgeBlock(j, kk);
-    }
-  }
+  if (full) AddTensionStiffness(model_, n, x_trial_, &system_);
 
   if (with_dynamics) {
     const double h = p.h_s;
@@ -271,50 +150,8 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
   }
 
   if (p.contact && vessel_) {
-    const double k = p.contact_stiffness_n_mm;
-    const double sk = std::sqrt(k);
-    const double eps = p.friction_smoothing_mm_s * p.h_s;
-    for (int i = 0; i < free_nodes; ++i) {
-      const LumenQuery q = vessel_->QueryNear(state.segment[i], x_trial_[i]);
-      const double gap = q.margin_mm - model_.contact_radius_mm;
-      if (gap < 0) {
-        if (full) {
-          int dofs[3] = {4 * i, 4 * i + 1, 4 * i + 2};
-          // d(gap)/dx = -outward.
-          double J[3] = {-sk * q.outward.x(), -sk * q.outward.y(), -sk * q.outward.z()};
-          double r = sk * gap;
-          system_.AddResidual(1, 3, dofs, J, &r);
-        } else {
-          system_.AddEnergy(0.5 * k * gap * gap);
-        }
-      }
-      if (!with_dynamics || lambda_n_[i] <= 0 || p.friction_coefficient <= 0) continue;
-      // Lagged smoothed Coulomb friction on the tangential displacement of this sub-step.
-      const Vec3& nrm = normal_n_[i];
-      const Vec3 du = x_trial_[i] - x_n_[i];
-      const Vec3 u = du - du.dot(nrm) * nrm;
-      const double y = u.norm();
-      const double scale = p.friction_coefficient * lambda_n_[i];
-      double f0, f1_over_y;
-      if (y < eps) {
-        f0 = -y * y * y / (3 * eps * eps) + y * y / eps + eps / 3;
-        f1_over_y = 2.0 / eps - y / (eps * eps);
-      } else {
-        f0 = y;
-        f1_over_y = 1.0 / y;
-      }
-      if (full) {
-        const Vec3 g = scale * f1_over_y * u;
-        const Mat3 hmat = scale * f1_over_y * (Mat3::Identity() - nrm * nrm.transpose());
-        double hh[9], gg[3] = {g.x(), g.y(), g.z()};
-        for (int r = 0; r < 3; ++r) {
-          for (int c = 0; c < 3; ++c) hh[r * 3 + c] = hmat(r, c);
-        }
-        system_.AddNodeBlock(i, hh, gg, scale * f0);
-      } else {
-        system_.AddEnergy(scale * f0);
-      }
-    }
+    AddContactAndFriction(full, with_dynamics, p, model_, *vessel_, state.segment, x_trial_, x_n_,
+                          lambda_n_, normal_n_, free_nodes, &system_);
   }
 
   if (!external.force_n.empty()) {
@@ -429,14 +266,7 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
 
   // Lagged contact normals and forces for friction.
   const int free_nodes = n - 2;
-  for (int i = 0; i < free_nodes; ++i) {
-    lambda_n_[i] = 0;
-    if (!p.contact || !vessel_) continue;
-    const LumenQuery q = vessel_->QueryNear(state->segment[i], x_n_[i]);
-    const double gap = q.margin_mm - model_.contact_radius_mm;
-    lambda_n_[i] = gap < 0 ? -p.contact_stiffness_n_mm * gap : 0.0;
-    normal_n_[i] = q.outward;
-  }
+  LagContact(p, model_, vessel_, state->segment, x_n_, free_nodes, &lambda_n_, &normal_n_);
 
   // Constant Hessian part: the inertia diagonal. The stiffness damping is evaluated per
   // iterate, against the residuals at the start of the sub-step.
@@ -490,20 +320,7 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
     state->theta_rate_rad_s[j] = (state->theta_rad[j] - theta_n_[j]) / h;
   }
   // Contact forces of the new state, and segment tracking.
-  for (int i = 0; i < free_nodes; ++i) {
-    if (vessel_) {
-      const LumenQuery q = vessel_->Track(state->segment[i], state->x_mm[i]);
-      state->segment[i] = q.segment;
-      const double gap = q.margin_mm - model_.contact_radius_mm;
-      state->normal_force_n[i] = p.contact ? std::max(0.0, -p.contact_stiffness_n_mm * gap) : 0;
-    }
-    const Vec3 du = state->x_mm[i] - x_n_[i];
-    const Vec3 u = du - du.dot(normal_n_[i]) * normal_n_[i];
-    const double eps = p.friction_smoothing_mm_s * h;
-    const double y = u.norm();
-    const double f1 = y < eps ? 2 * y / eps - y * y / (eps * eps) : 1.0;
-    state->friction_force_n[i] = p.friction_coefficient * lambda_n_[i] * f1;
-  }
+  RecordContactForces(p, model_, vessel_, x_n_, lambda_n_, normal_n_, free_nodes, state);
   state->time_s += h;
   return true;
 }

@@ -74,31 +74,31 @@ void Simulator::Place(double inserted_mm, double base_angle_rad) {
   const Vec3 dir = ins.direction;
   const Vec3 u = dir.unitOrthogonal();
   // Rest frame -> world: rest +z (tip to base) onto -dir, rest +y onto u.
-  placement_.col(2) = -dir;
-  placement_.col(1) = u;
-  placement_.col(0) = u.cross(-dir);
+  R_world_rest_.col(2) = -dir;
+  R_world_rest_.col(1) = u;
+  R_world_rest_.col(0) = u.cross(-dir);
   // Base rotation phi turns the material frame about the tangent t = -dir.
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(base_angle_rad, -dir).toRotationMatrix();
   const std::vector<Vec3> rest = wire_.RestShape();
   const int n_all = wire_.num_nodes();
   const Vec3 anchor = rest[n_all - 1] + (inserted_mm - wire_.s_mm[n_all - 1]) * Vec3::UnitZ();
   for (int k = 0; k < n_all; ++k) {
-    state_.x_mm[k] = ins.point_mm + turn * placement_ * (rest[k] - anchor);
+    state_.x_mm[k] = ins.point_mm + turn * R_world_rest_ * (rest[k] - anchor);
     state_.v_mm_s[k].setZero();
   }
   // Reference frames: the rest material frames, turned; all twist angles measured from them
   // are 0, the base's included (its reference is the turned introducer frame).
-  introducer_d1_ = turn * placement_ * Vec3::UnitX();
+  introducer_d1_ = turn * R_world_rest_ * Vec3::UnitX();
   for (int j = 0; j + 1 < n_all; ++j) {
     const Vec3 t_rest = (rest[j + 1] - rest[j]).normalized();
-    state_.d1[j] = turn * placement_ * Vec3::UnitY().cross(t_rest);
+    state_.d1[j] = turn * R_world_rest_ * Vec3::UnitY().cross(t_rest);
     state_.theta_rad[j] = 0;
     state_.theta_rate_rad_s[j] = 0;
   }
   for (int i = 0; i < n_all; ++i) state_.ref_twist_rad[i] = 0;
   state_.inserted_mm = inserted_mm;
   state_.base_angle_rad = base_angle_rad;
-  angle_offset_ = base_angle_rad;
+  base_angle_at_placement_rad_ = base_angle_rad;
   const int free_nodes = FreeNodesFor(inserted_mm);
   state_.num_active = std::min(free_nodes + 2, n_all);
   // Track every free node from the insertion segment outwards along the wire.
@@ -178,7 +178,7 @@ bool Simulator::AdvanceSubstep(double h, double from, double to, double angle_to
   DirichletTarget target;
   target.x_outer_mm = OnIntroducer(n - 1, to);
   target.x_inner_mm = OnIntroducer(n - 2, to);
-  target.theta_rad = angle_to - angle_offset_;
+  target.theta_rad = angle_to - base_angle_at_placement_rad_;
   // Until the last sub-division an unconverged Newton solve counts as a failure: hard steps
   // (jams, loops) get shorter sub-steps instead of an inaccurate state.
   params_.require_convergence = depth < kMaxSubdivisions;

@@ -110,9 +110,12 @@ class Simulator {
   RodState state_;
   StepOutput output_;
   Eigen::Vector3d introducer_d1_;  // reference frame of edges on the introducer line
-  Eigen::Matrix3d placement_;      // rest frame -> world, at base angle 0
+  // Rotation from the wire's rest frame (its model coordinates) to the world frame, at base
+  // angle 0: p_world = R_world_rest_ p_rest around the insertion point.
+  Eigen::Matrix3d R_world_rest_;
   double min_inserted_mm_ = 0;
-  double angle_offset_ = 0;  // base angle at placement (twist angles are relative)
+  // The base angle when the wire was placed: twist angles are relative to it.
+  double base_angle_at_placement_rad_ = 0;
   int step_ = 0;
   int stalled_steps_ = 0;
   uint64_t clamped_actions_ = 0;
