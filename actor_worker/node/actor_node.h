@@ -1,5 +1,5 @@
-// ActorNode: the actor_worker process (DESIGN.md section 2): one environment (a simulator
-// instance and the task), the actor network, and DDS.
+// ActorNode: the actor_worker process (docs/architecture.md, section 2): one environment (a
+// simulator instance and the task), the actor network, and DDS.
 //
 //  - Weights: every PolicyWeights sample that arrives and passes its checks (CRC, layout,
 //    dimensions) replaces the policy at once; episodes never wait for new weights, and the

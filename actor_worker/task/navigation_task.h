@@ -1,5 +1,5 @@
-// NavigationTask: the paper's task (DESIGN.md section 3; Karstensen et al., IJCARS 2022) over a
-// WireEnvironment.
+// NavigationTask: the paper's task (docs/architecture.md, section 3; Karstensen et al., IJCARS
+// 2022) over a WireEnvironment.
 //
 //  - Target: a point drawn uniformly along the centrelines of the navigable branches (a branch
 //    with probability proportional to its length, then a uniform arc length).

@@ -1,4 +1,4 @@
-// gw-actor: one actor process (actor_worker/actor_node.h): a simulator instance running the
+// gw-actor: one actor process (actor_worker/node/actor_node.h): a simulator instance running the
 // navigation task with the newest policy weights from the learner, streaming its episodes over
 // DDS, heartbeating, obeying ActorControl, running evaluation episodes on request.
 //

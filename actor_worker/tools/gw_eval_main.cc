@@ -1,4 +1,4 @@
-// gw-eval: the evaluation report of a trained policy (actor_worker/evaluation_report.h):
+// gw-eval: the evaluation report of a trained policy (actor_worker/task/evaluation_report.h):
 // N noise-free episodes per main branch of the vessel tree; prints the per-branch table (like
 // the paper's Table 1) and a second one splitting each branch's success by target site (the
 // vein's trunk or a side branch), writes both CSVs (evaluation.csv per branch, episodes.csv per

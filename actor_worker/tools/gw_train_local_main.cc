@@ -1,6 +1,6 @@
-// gw-train-local: trains the navigation controller in one process (actor_worker/local_trainer.h):
-// N simulated environments on threads plus the learner, on the task and simulator of the
-// configs, writing a run directory that --resume continues.
+// gw-train-local: trains the navigation controller in one process
+// (actor_worker/local/local_trainer.h): N simulated environments on threads plus the learner, on
+// the task and simulator of the configs, writing a run directory that --resume continues.
 //
 //   gw-train-local [--config learner.pbtxt] [--actor-config actor_worker.pbtxt]
 //                  [--run-dir DIR | --resume DIR] [--environments N] [--max-wall-s S]

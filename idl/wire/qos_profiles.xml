@@ -13,12 +13,13 @@
                Faster for big samples, but 2.9.1 shared memory does not reconnect to a peer that
                crashed and restarted: use it for processes that stop cleanly.
   Both raise maxInitialPeersRange to 64 so up to 64 participants on one host find each other
-  (the default 4 only reaches participant ids 0-3), and use 4 MiB socket buffers (7 k vs
-  27-35 k msg/s measured in shared/TOOLCHAIN.md).
+  (the default 4 only reaches participant ids 0-3), and use 4 MiB socket buffers (7 k against
+  27-35 k msg/s for 1 KB reliable samples between two processes on a 2-core machine).
 
-  Endpoint profiles are named <topic>_writer / <topic>_reader after DESIGN.md section 6; the
-  table in idl/dds/topics.cc maps each type to them. data_sharing is OFF everywhere: our types
-  are unbounded, so Fast DDS could not use it anyway, and saying so keeps behaviour explicit.
+  Endpoint profiles are named <topic>_writer / <topic>_reader after the topic table of
+  docs/architecture.md, section 5; the table in idl/dds/topics.cc maps each type to them.
+  data_sharing is OFF everywhere: our types are unbounded, so Fast DDS could not use it anyway,
+  and saying so keeps behaviour explicit.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -91,7 +92,7 @@
     <!-- ===== EpisodeChunk: actor -> learner. Reliable, volatile, and flow-controlled by the
          writer's history: KEEP_ALL with at most 8 unacknowledged chunks, so write() blocks
          (up to max_blocking_time, then returns false and the actor keeps the chunk) instead of
-         overwriting. DESIGN.md section 6 says writer keep-last 64; measured with wire_bench
+         overwriting. The first design had writer keep-last 64; measured with wire_bench
          (15 writers, 49 KB chunks, loopback): keep-last 64 collapsed to ~180 chunks/s with
          1.2 M UDP receive-buffer drops (64 chunks x 15 writers overflow the 4 MiB socket
          buffer and every drop costs a repair), KEEP_ALL/8 gave ~12,000 chunks/s and no drop,

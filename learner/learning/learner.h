@@ -88,8 +88,9 @@ class Learner {
 
 // The goal reward a task config defines.
 GoalReward GoalRewardFor(const gw::config::TaskConfig& task);
-// The episode dimensions of the navigation task a config defines (actor_worker/navigation_task.h
-// lays the observation out): observation = history x tracking points x 2 + action history x 2
+// The episode dimensions of the navigation task a config defines
+// (actor_worker/task/navigation_task.h lays the observation out): observation = history x tracking
+// points x 2 + action history x 2
 // (+ 3 with observe_manipulator, + 1 with observe_depth), goal input 2 (image plane; 3 with
 // observe_depth), goal 3 (mm), action 2.
 EpisodeDims TaskEpisodeDims(const gw::config::TaskConfig& task);

@@ -1,4 +1,4 @@
-// gw-learner: the learner process (learner/learner_node.h): DDPG + HER fed by actor processes
+// gw-learner: the learner process (learner/node/learner_node.h): DDPG + HER fed by actor processes
 // over DDS, publishing policy weights, training stats and evaluation requests, writing a run
 // directory that --resume continues (also after kill -9: from the newest checkpoint).
 //

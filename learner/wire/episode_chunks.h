@@ -3,7 +3,7 @@
 //
 // Goal layout on the wire: EpisodeChunk carries one goal block per step, goal_dim wide. A
 // learner Episode keeps each goal twice (as the networks see it and as the reward is computed
-// from it, learner/episode.h), so the wire's goal row is [goal_input | goal]:
+// from it, learner/learning/episode.h), so the wire's goal row is [goal_input | goal]:
 // goal_dim = dims.goal_input + dims.goal, for desired_goal, achieved_goal and
 // final_achieved_goal alike.
 //

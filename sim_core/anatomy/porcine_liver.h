@@ -1,8 +1,8 @@
 // The built-in vessel models "porcine_liver_v1" and "porcine_liver_v2": a procedural porcine
 // liver venous tree, and a seeded generator of its variations (for generalisation work).
 //
-// Anatomy (DESIGN.md section 4, after Karstensen et al., IJCARS 2022, porcine liver veins):
-// inferior vena cava (IVC) about 16 mm in diameter in the pig, splitting into vena hepatica
+// Anatomy (docs/architecture.md, section 7, after Karstensen et al., IJCARS 2022, porcine liver
+// veins): inferior vena cava (IVC) about 16 mm in diameter in the pig, splitting into vena hepatica
 // dextra, intermedia and sinistra with ostia of 10-16 mm that taper to 4-5 mm over 60-100 mm;
 // each with 3-6 larger side branches of 2-6 mm diameter leaving 40-70 deg off the parent; two
 // small inferior veins below the trifurcation as entanglement traps (not navigable). The

@@ -1,5 +1,5 @@
 // Tracking points: the wire resampled at a fixed spacing from the tip, as a fluoroscopy tracker
-// reports it (DESIGN.md section 3: 1 mm apart, point 0 = tip).
+// reports it (docs/architecture.md, section 3: 1 mm apart, point 0 = tip).
 #pragma once
 
 #include <Eigen/Core>

@@ -33,7 +33,7 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Stall / buckle / entanglement signals of one control step (DESIGN.md section 4).
+// Stall / buckle / entanglement signals of one control step (docs/architecture.md, section 7).
 struct WireSignals {
   double insertion_efficiency = 1;  // tip advance along its vessel / insertion advance
   double slack_ratio = 1;           // inserted length / straight distance insertion->tip

@@ -13,9 +13,9 @@
 // one row per control step. `sweep` turns the base at the insertion to each angle in turn and
 // pushes straight on (DIR/sweep.csv, DIR/sweep.png): which base angle leads into which branch,
 // and how far a plain push gets. `reach` steers the tip into each navigable branch with a
-// controller that knows the 3-D shape (sim_core/steer_to_branch.h; DIR/reach.csv, DIR/reach.png):
-// how deep each branch can be reached, and the share of targets within the success radius of a
-// tip position it reached: lower bounds. Exit codes: 0 done, 1 simulation or file
+// controller that knows the 3-D shape (sim_core/probes/steer_to_branch.h; DIR/reach.csv,
+// DIR/reach.png): how deep each branch can be reached, and the share of targets within the success
+// radius of a tip position it reached: lower bounds. Exit codes: 0 done, 1 simulation or file
 // error, 2 usage error.
 #include <spdlog/spdlog.h>
 

@@ -1,6 +1,7 @@
-// The transport profiles say what DESIGN.md promises: "loopback" sends on 127.0.0.1 only and
-// never multicasts; "local" adds shared memory; wrong names fail loudly. The announced
-// locators of a discovered peer are checked too, since that is what other participants use.
+// The transport profiles say what docs/architecture.md (section 5) promises: "loopback" sends on
+// 127.0.0.1 only and never multicasts; "local" adds shared memory; wrong names fail loudly. The
+// announced locators of a discovered peer are checked too, since that is what other participants
+// use.
 #include <gtest/gtest.h>
 
 #include <algorithm>

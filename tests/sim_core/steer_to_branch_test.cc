@@ -1,5 +1,5 @@
-// The steering probe (sim_core/steer_to_branch.h): it must reach the end of branches a wire can
-// reach, here both children of a Y and the liver's three hepatic veins, and must not report a
+// The steering probe (sim_core/probes/steer_to_branch.h): it must reach the end of branches a wire
+// can reach, here both children of a Y and the liver's three hepatic veins, and must not report a
 // branch the wire cannot enter as reached.
 #include "sim_core/probes/steer_to_branch.h"
 
