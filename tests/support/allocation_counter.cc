@@ -17,12 +17,16 @@ void Count() {
 
 #if defined(__SANITIZE_ADDRESS__)
 
-#include <sanitizer/allocator_interface.h>
+// Exported by the sanitizer runtime (libasan); GCC 12 ships no header that declares it.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             size_t),
+                                                         void (*free_hook)(const volatile void*));
 
 namespace {
 void OnMalloc(const volatile void*, size_t) { Count(); }
 void OnFree(const volatile void*) {}
-const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(OnMalloc, OnFree);
+[[maybe_unused]] const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(OnMalloc, OnFree);
 }  // namespace
 
 #else
