@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <deque>
 #include <mutex>
 #include <thread>
@@ -177,7 +176,6 @@ LocalTrainingResult Trainer::Run() {
     if (Seconds(now - last_progress) >= o_.progress_period_s) {
       run_.RecordMetrics(PeriodMetrics(Seconds(now - last_progress)));
       last_progress = now;
-      run_.directory().RedrawCurve();
     }
     if (run_.CheckpointDue()) {
       gw::learner::checkpoint::Progress state;

@@ -425,7 +425,6 @@ LearnerNodeResult LearnerNode::Run() {
     if (Seconds(now - last_progress) >= o_.progress_period_s) {
       run_.RecordMetrics(PeriodMetrics(Seconds(now - last_progress)));
       last_progress = now;
-      run_.directory().RedrawCurve();
     }
     if (run_.CheckpointDue()) run_.Checkpoint(/*final=*/false, run_.ProgressState());
     if (run_.StopReached(stop, Seconds(now - invocation_start))) break;

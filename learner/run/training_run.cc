@@ -134,6 +134,7 @@ MetricsRow TrainingRun::PeriodMetrics(double period_s) {
 
 void TrainingRun::RecordMetrics(const MetricsRow& row) {
   run_.RecordMetrics(row);
+  run_.RedrawCurve();
   last_steps_ = row.training_env_steps;
   last_updates_ = row.updates;
   loss_critic_ = loss_actor_ = q_mean_ = 0;
@@ -187,7 +188,6 @@ bool TrainingRun::StopReached(const StopConditions& stop, double invocation_s) c
 
 TrainingResult TrainingRun::Finish(MetricsRow last_row) {
   RecordMetrics(last_row);
-  run_.RedrawCurve();
   Checkpoint(/*final=*/true, ProgressState());
   run_.ExportPolicy(*learner_.CurrentPolicy());
   TrainingResult r;

@@ -96,7 +96,8 @@ class TrainingRun {
   bool Update(std::chrono::milliseconds timeout);
 
   // The metrics of the progress period that just ended (period_s long): rates, losses, success;
-  // the caller adds its own fields, then RecordMetrics writes the row and starts a new period.
+  // the caller adds its own fields, then RecordMetrics writes the row, redraws the learning
+  // curve and starts a new period.
   MetricsRow PeriodMetrics(double period_s);
   void RecordMetrics(const MetricsRow& row);
   // The latest round's success rate (< 0 before the first) and the env-steps and updates rates
@@ -123,8 +124,6 @@ class TrainingRun {
   // The end of the run: the last metrics row, the curve, the final checkpoint and policy.onnx.
   // `last_row` carries the transport's fields (from PeriodMetrics). Returns the result.
   TrainingResult Finish(MetricsRow last_row);
-
-  RunDirectory& directory() { return run_; }
 
  private:
   using Clock = std::chrono::steady_clock;
