@@ -38,6 +38,8 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Eigen puts a matrix product's packing buffers on the stack below this size and mallocs them
 # above it. Its default (128 KiB) sends every 256 x 256 product of the learner's networks to the

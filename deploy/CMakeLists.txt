@@ -12,7 +12,9 @@ add_library(runtime STATIC
   runtime/process_config.cc
   runtime/shutdown_signal.cc)
 target_include_directories(runtime PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(runtime PUBLIC idl_config spdlog::spdlog Threads::Threads)
+target_link_libraries(runtime
+  PUBLIC idl_config spdlog::spdlog Threads::Threads
+  PRIVATE CLI11::CLI11 ZLIB::ZLIB)
 target_compile_options(runtime PRIVATE ${GWNAV_WARNINGS})
 target_compile_definitions(runtime PRIVATE
   GWNAV_SOURCE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")

@@ -1,8 +1,9 @@
 #include "deploy/runtime/command_line.h"
 
+#include <CLI/CLI.hpp>
 #include <charconv>
 #include <cstdlib>
-#include <sstream>
+#include <map>
 
 namespace gw::deploy {
 namespace {
@@ -16,72 +17,194 @@ std::string Concat(const Parts&... parts) {
   return out;
 }
 
+// CLI11 2.1 words a value given to a switch as "NAME was given a disallowed flag override".
+constexpr std::string_view kFlagOverrideSuffix = " was given a disallowed flag override";
+
 }  // namespace
 
+struct CommandLine::Impl {
+  struct Flag {
+    CLI::Option* option = nullptr;
+    std::string value_name;  // empty for a switch
+    std::string default_value;
+  };
+
+  std::string program;
+  std::string name;                 // the subcommand's name, "" for the program
+  Impl* parent = nullptr;           // the program's Impl for a subcommand
+  std::unique_ptr<CLI::App> owned;  // the program owns the CLI11 tree; subcommands point into it
+  CLI::App* app = nullptr;
+  std::map<std::string, Flag> flags;
+  std::vector<std::unique_ptr<CommandLine>> subcommands;
+  std::vector<std::string> positional;
+  const CommandLine* help_asked_of = nullptr;  // set by Parse when --help came
+
+  std::string Path() const { return name.empty() ? program : Concat(program, " ", name); }
+
+  const Flag* FindHere(const std::string& flag) const {
+    auto it = flags.find(flag);
+    return it == flags.end() ? nullptr : &it->second;
+  }
+  // This command's flag, else the program's (subcommands accept the program's flags too).
+  const Flag& Find(const std::string& flag) const {
+    if (const Flag* found = FindHere(flag)) return *found;
+    if (parent != nullptr) return parent->Find(flag);
+    throw std::logic_error(Concat("flag --", flag, " was never declared"));
+  }
+
+  const CommandLine* Chosen() const {
+    for (const auto& sub : subcommands)
+      if (sub->impl_->app->parsed()) return sub.get();
+    return nullptr;
+  }
+
+  std::string SubcommandNames() const {
+    std::string names;
+    for (const auto& sub : subcommands)
+      names.append(names.empty() ? "" : ", ").append(sub->impl_->name);
+    return names;
+  }
+
+  // "unknown flag --x", with the command that has it when it belongs to another one.
+  std::string UnknownFlag(const std::string& arg, const Impl& given_to) const {
+    const std::string flag = arg.substr(0, arg.find('='));
+    std::string message = Concat("unknown flag ", flag);
+    if (flag.rfind("--", 0) != 0) return message;
+    const std::string bare = flag.substr(2);
+    std::string owners;
+    for (const auto& sub : subcommands) {
+      if (&*sub->impl_ != &given_to && sub->impl_->FindHere(bare) != nullptr)
+        owners.append(owners.empty() ? "" : ", ").append(sub->impl_->name);
+    }
+    if (!owners.empty()) message.append(Concat(" (a flag of '", program, " ", owners, "')"));
+    return message;
+  }
+
+  // Mistakes CLI11 lets through because this class asks it to (extras allowed, values optional),
+  // so that they can be reported in gwnav's words.
+  void CheckParsed(const Impl& root) const {
+    for (const std::string& extra : app->remaining()) {
+      if (extra.size() > 1 && extra[0] == '-') throw UsageError(root.UnknownFlag(extra, *this));
+      if (!subcommands.empty() && Chosen() == nullptr) {
+        throw UsageError(
+            Concat("unknown command '", extra, "' (expected ", SubcommandNames(), ")"));
+      }
+      throw UsageError(Concat("unexpected argument '", extra, "'"));
+    }
+    for (const auto& [flag, info] : flags) {
+      // CLI11 records "--name" without a value, and "--name ''", as one empty value.
+      if (!info.value_name.empty() && info.option->count() > 0 &&
+          info.option->results().back().empty())
+        throw UsageError(Concat("--", flag, " expects ", info.value_name));
+    }
+  }
+};
+
+CommandLine::CommandLine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
 CommandLine::CommandLine(std::string program, std::string summary)
-    : program_(std::move(program)), summary_(std::move(summary)) {}
+    : impl_(std::make_unique<Impl>()) {
+  impl_->program = std::move(program);
+  impl_->owned = std::make_unique<CLI::App>(std::move(summary), impl_->program);
+  impl_->app = impl_->owned.get();
+  impl_->app->allow_extras();
+}
+
+CommandLine::~CommandLine() = default;
+CommandLine::CommandLine(CommandLine&&) noexcept = default;
+CommandLine& CommandLine::operator=(CommandLine&&) noexcept = default;
 
 void CommandLine::AddFlag(const std::string& name, const std::string& value_name,
                           const std::string& help, const std::string& default_value) {
-  if (!flags_.count(name)) order_.push_back(name);
-  flags_[name] = Flag{value_name.empty() ? "VALUE" : value_name, help, default_value, {}};
+  if (impl_->flags.count(name)) throw std::logic_error(Concat("flag --", name, " declared twice"));
+  const std::string shown_value = value_name.empty() ? "VALUE" : value_name;
+  const std::string described =
+      default_value.empty() ? help : Concat(help, " (default: ", default_value, ")");
+  // A missing value is accepted here and reported by CheckParsed as "--name expects VALUE":
+  // CLI11's own words for it do not say what the value is. An empty value counts as missing
+  // (it is nearly always an unset shell variable).
+  CLI::Option* option = impl_->app->add_option(Concat("--", name), described);
+  option->type_name(shown_value)
+      ->expected(0, 1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  impl_->flags[name] = Impl::Flag{option, shown_value, default_value};
 }
 
 void CommandLine::AddSwitch(const std::string& name, const std::string& help) {
-  if (!flags_.count(name)) order_.push_back(name);
-  flags_[name] = Flag{"", help, "", {}};
+  if (impl_->flags.count(name)) throw std::logic_error(Concat("flag --", name, " declared twice"));
+  CLI::Option* option = impl_->app->add_flag(Concat("--", name), help);
+  option->disable_flag_override();
+  impl_->flags[name] = Impl::Flag{option, "", ""};
 }
 
-void CommandLine::AllowPositional(const std::string& description) {
-  positional_description_ = description;
+void CommandLine::AllowPositional(const std::string& name, const std::string& help) {
+  impl_->app->add_option(name, impl_->positional, help)->type_name("");
+}
+
+CommandLine& CommandLine::AddSubcommand(const std::string& name, const std::string& summary) {
+  if (impl_->parent != nullptr)
+    throw std::logic_error(Concat(impl_->Path(), ": subcommands do not nest"));
+  auto impl = std::make_unique<Impl>();
+  impl->program = impl_->program;
+  impl->name = name;
+  impl->parent = impl_.get();
+  impl->app = impl_->app->add_subcommand(name, summary);
+  impl->app->allow_extras()->fallthrough();
+  impl->app->footer([parent = impl_.get()]() -> std::string {
+    if (parent->flags.empty()) return "";
+    return Concat("The flags of '", parent->program, "' apply too (", parent->program, " --help).");
+  });
+  impl_->app->require_subcommand(0, 1);
+  impl_->subcommands.push_back(std::unique_ptr<CommandLine>(new CommandLine(std::move(impl))));
+  return *impl_->subcommands.back();
 }
 
 bool CommandLine::Parse(int argc, const char* const* argv) {
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") return false;
-    if (arg.rfind("--", 0) != 0 || arg == "--") {
-      if (positional_description_.empty()) {
-        throw UsageError(Concat("unexpected argument '", arg, "'"));
-      }
-      positional_.push_back(arg);
-      continue;
+  if (impl_->parent != nullptr)
+    throw std::logic_error(Concat(impl_->Path(), ": parse the program's command line"));
+  try {
+    impl_->app->parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    impl_->help_asked_of = impl_->Chosen();
+    return false;
+  } catch (const CLI::CallForAllHelp&) {
+    return false;
+  } catch (const CLI::ArgumentMismatch& e) {
+    const std::string_view message = e.what();
+    if (message.size() > kFlagOverrideSuffix.size() && message.ends_with(kFlagOverrideSuffix)) {
+      throw UsageError(Concat("--", message.substr(0, message.size() - kFlagOverrideSuffix.size()),
+                              " takes no value"));
     }
-    std::string name = arg.substr(2);
-    std::optional<std::string> inline_value;
-    if (const size_t eq = name.find('='); eq != std::string::npos) {
-      inline_value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-    }
-    auto it = flags_.find(name);
-    if (it == flags_.end()) throw UsageError(Concat("unknown flag --", name));
-    Flag& flag = it->second;
-    if (flag.value_name.empty()) {
-      if (inline_value) throw UsageError(Concat("--", name, " takes no value"));
-      flag.value.emplace(1, '1');  // a switch that is set
-      continue;
-    }
-    if (inline_value) {
-      flag.value = *inline_value;
-    } else {
-      if (i + 1 >= argc) throw UsageError(Concat("--", name, " expects ", flag.value_name));
-      flag.value = argv[++i];
-    }
+    throw UsageError(e.what());
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(e.what());
   }
+  impl_->CheckParsed(*impl_);
+  const CommandLine* chosen = impl_->Chosen();
+  if (chosen != nullptr) chosen->impl_->CheckParsed(*impl_);
+  if (!impl_->subcommands.empty() && chosen == nullptr)
+    throw UsageError(Concat("expected a command: ", impl_->SubcommandNames()));
   return true;
 }
 
-const CommandLine::Flag& CommandLine::Find(const std::string& name) const {
-  auto it = flags_.find(name);
-  if (it == flags_.end()) throw std::logic_error(Concat("flag --", name, " was never declared"));
-  return it->second;
+std::string CommandLine::subcommand() const {
+  const CommandLine* chosen = impl_->Chosen();
+  return chosen == nullptr ? "" : chosen->impl_->name;
 }
 
-bool CommandLine::IsSet(const std::string& name) const { return Find(name).value.has_value(); }
+const CommandLine& CommandLine::chosen() const {
+  const CommandLine* chosen = impl_->Chosen();
+  return chosen == nullptr ? *this : *chosen;
+}
+
+bool CommandLine::IsSet(const std::string& name) const {
+  return impl_->Find(name).option->count() > 0;
+}
 
 std::string CommandLine::Get(const std::string& name) const {
-  const Flag& flag = Find(name);
-  return flag.value.value_or(flag.default_value);
+  const Impl::Flag& flag = impl_->Find(name);
+  const auto& results = flag.option->results();
+  return results.empty() ? flag.default_value : results.back();
 }
 
 int64_t CommandLine::GetInt(const std::string& name, int64_t min, int64_t max) const {
@@ -106,23 +229,21 @@ double CommandLine::GetDouble(const std::string& name) const {
   return value;
 }
 
-bool CommandLine::GetSwitch(const std::string& name) const { return IsSet(name); }
+bool CommandLine::GetSwitch(const std::string& name) const {
+  const Impl::Flag& flag = impl_->Find(name);
+  if (!flag.value_name.empty()) throw std::logic_error(Concat("flag --", name, " is not a switch"));
+  return flag.option->count() > 0;
+}
+
+const std::vector<std::string>& CommandLine::positional() const { return impl_->positional; }
 
 std::string CommandLine::Usage() const {
-  std::ostringstream out;
-  out << "Usage: " << program_ << " [flags]";
-  if (!positional_description_.empty()) out << " " << positional_description_;
-  out << "\n\n" << summary_ << "\n\nFlags:\n";
-  for (const auto& name : order_) {
-    const Flag& flag = flags_.at(name);
-    std::string left = "  --" + name + (flag.value_name.empty() ? "" : " " + flag.value_name);
-    if (left.size() < 30) left.resize(30, ' ');
-    out << left << " " << flag.help;
-    if (!flag.default_value.empty()) out << " (default: " << flag.default_value << ")";
-    out << "\n";
-  }
-  out << "  --help                         this text\n";
-  return out.str();
+  const CommandLine* about = impl_->help_asked_of;
+  if (about == nullptr) about = impl_->Chosen();
+  // CLI11 prefixes a subcommand's usage line with the name it is given: "gw-sim sweep".
+  return about == nullptr ? impl_->app->help() : about->impl_->app->help(impl_->program);
 }
+
+const std::string& CommandLine::program() const { return impl_->program; }
 
 }  // namespace gw::deploy

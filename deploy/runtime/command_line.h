@@ -1,13 +1,18 @@
-// Command-line flags for gwnav executables: "--name value", "--name=value" and switches.
+// Command-line flags and subcommands for gwnav executables, parsed by CLI11.
 //
-// Unknown flags, missing values and malformed numbers are UsageErrors naming the flag and what
-// was expected ("--domain expects an integer in 0..232, got 'abc'"); mains print them with the
-// usage text and exit with code 2. --help is always there.
+// Flags are "--name value", "--name=value" or switches; a program may have subcommands
+// ("gw-sim sweep --push-mm 40"), each with flags of its own, after which the program's flags are
+// still accepted. Help is generated ("--help", also after a subcommand).
+//
+// Every mistake is a UsageError naming the flag and what was expected ("unknown flag --domian",
+// "--domain expects N", "--domain expects an integer in 0..232, got 'abc'", "--video takes no
+// value", "unexpected argument 'x'", "unknown command 'swep' (expected run, sweep)"); mains print
+// it with the usage text and exit with code 2 (see run_main.h). CLI11 stays behind this class,
+// so its messages never reach a user untranslated and no other file depends on it.
 #pragma once
 
 #include <cstdint>
-#include <map>
-#include <optional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,43 +27,49 @@ class UsageError : public std::runtime_error {
 class CommandLine {
  public:
   CommandLine(std::string program, std::string summary);
+  ~CommandLine();
+  CommandLine(CommandLine&&) noexcept;
+  CommandLine& operator=(CommandLine&&) noexcept;
 
-  // A flag with a value. An empty default means "not set" unless given.
+  // A flag with a value. An empty default means "not set" unless given. Given twice, the last
+  // one counts (scripts append overrides to a default command line).
   void AddFlag(const std::string& name, const std::string& value_name, const std::string& help,
                const std::string& default_value = "");
   // A boolean switch, false unless given.
   void AddSwitch(const std::string& name, const std::string& help);
-  // Accept positional arguments (e.g. a sub-command), described in the usage text.
-  void AllowPositional(const std::string& description);
+  // Accept positional arguments, shown in the usage text as NAME... with their help.
+  void AllowPositional(const std::string& name, const std::string& help);
+  // A subcommand with its own flags and positionals. Once a program has subcommands, exactly one
+  // must be given. The reference stays valid as long as this CommandLine.
+  CommandLine& AddSubcommand(const std::string& name, const std::string& summary);
 
-  // Parses argv; returns false if --help was given (the caller prints Usage() and exits 0).
+  // Parses argv (on the program's CommandLine, not a subcommand's); returns false if --help was
+  // given (the caller prints Usage() and exits 0).
   bool Parse(int argc, const char* const* argv);
 
+  // The subcommand given, "" for a program without subcommands.
+  std::string subcommand() const;
+  // The given subcommand's CommandLine, or *this without subcommands. Its getters also see the
+  // program's flags.
+  const CommandLine& chosen() const;
+
+  // Getters look at this command's flags, then at the program's.
   bool IsSet(const std::string& name) const;
   std::string Get(const std::string& name) const;
   int64_t GetInt(const std::string& name, int64_t min, int64_t max) const;
   double GetDouble(const std::string& name) const;
   bool GetSwitch(const std::string& name) const;
-  const std::vector<std::string>& positional() const { return positional_; }
+  const std::vector<std::string>& positional() const;
 
+  // Help for the command the user asked about: the subcommand's after "SUB --help".
   std::string Usage() const;
-  const std::string& program() const { return program_; }
+  // The program's name ("gw-sim"), also on a subcommand.
+  const std::string& program() const;
 
  private:
-  struct Flag {
-    std::string value_name;  // empty for a switch
-    std::string help;
-    std::string default_value;
-    std::optional<std::string> value;
-  };
-  const Flag& Find(const std::string& name) const;
-
-  std::string program_;
-  std::string summary_;
-  std::string positional_description_;
-  std::map<std::string, Flag> flags_;
-  std::vector<std::string> order_;
-  std::vector<std::string> positional_;
+  struct Impl;
+  explicit CommandLine(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace gw::deploy

@@ -1,29 +1,23 @@
 #include "deploy/runtime/crc32.h"
 
-#include <array>
+#include <zlib.h>
+
+#include <algorithm>
 
 namespace gw::deploy {
-namespace {
-
-constexpr std::array<uint32_t, 256> MakeTable() {
-  std::array<uint32_t, 256> table{};
-  for (uint32_t i = 0; i < 256; ++i) {
-    uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[i] = c;
-  }
-  return table;
-}
-
-constexpr std::array<uint32_t, 256> kTable = MakeTable();
-
-}  // namespace
 
 uint32_t Crc32(const void* data, size_t bytes, uint32_t crc) {
-  const auto* p = static_cast<const uint8_t*>(data);
-  crc = ~crc;
-  for (size_t i = 0; i < bytes; ++i) crc = kTable[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
+  // zlib's crc32 takes its length as a uInt (32 bits): feed larger buffers in pieces.
+  constexpr size_t kMaxPieceBytes = size_t{1} << 30;
+  const auto* p = static_cast<const Bytef*>(data);
+  uLong state = crc;
+  while (bytes > 0) {
+    const size_t piece = std::min(bytes, kMaxPieceBytes);
+    state = crc32(state, p, static_cast<uInt>(piece));
+    p += piece;
+    bytes -= piece;
+  }
+  return static_cast<uint32_t>(state);
 }
 
 }  // namespace gw::deploy

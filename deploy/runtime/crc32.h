@@ -1,4 +1,4 @@
-// CRC-32 (IEEE 802.3 polynomial 0xEDB88320, reflected, as zlib's crc32) over raw bytes: the
+// CRC-32 over raw bytes (IEEE 802.3 polynomial 0xEDB88320, reflected), computed by zlib: the
 // checksum of checkpoint files and of PolicyWeights parameters (idl/dds/policy_weights_crc.h).
 #pragma once
 

@@ -50,27 +50,32 @@ const std::map<std::string, Role>& Roles() {
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-config", "Checks or prints a gwnav process configuration.");
-  cli.AllowPositional("check|print ROLE [FILE] | roles");
+  const std::string role_help =
+      "the role (gw-config roles lists them), then the config FILE (default: the role's default)";
+  gw::deploy::CommandLine& check = cli.AddSubcommand("check", "Validates a config file.");
+  check.AllowPositional("ROLE", role_help);
+  gw::deploy::CommandLine& print =
+      cli.AddSubcommand("print", "Prints the effective configuration, every field included.");
+  print.AllowPositional("ROLE", role_help);
+  cli.AddSubcommand("roles", "Lists the roles.");
   return gw::deploy::RunMain(cli, argc, argv, [&] {
-    const auto& args = cli.positional();
-    if (args.size() == 1 && args[0] == "roles") {
+    if (cli.subcommand() == "roles") {
       for (const auto& [name, role] : Roles()) std::cout << name << "\n";
       return 0;
     }
-    if (args.size() < 2 || args.size() > 3 || (args[0] != "check" && args[0] != "print")) {
-      throw gw::deploy::UsageError("expected 'check ROLE [FILE]', 'print ROLE [FILE]' or 'roles'");
-    }
-    const auto it = Roles().find(args[1]);
+    const auto& args = cli.chosen().positional();
+    if (args.empty() || args.size() > 2)
+      throw gw::deploy::UsageError("expected ROLE [FILE] after '" + cli.subcommand() + "'");
+    const auto it = Roles().find(args[0]);
     if (it == Roles().end()) {
-      throw gw::deploy::UsageError("unknown role '" + args[1] +
-                                   "' (gw-config roles lists them)");
+      throw gw::deploy::UsageError("unknown role '" + args[0] + "' (gw-config roles lists them)");
     }
-    const std::string path = args.size() == 3 ? args[2] : gw::deploy::DefaultConfigPath(args[1]);
+    const std::string path = args.size() == 2 ? args[1] : gw::deploy::DefaultConfigPath(args[0]);
     auto config = it->second.make();
     gw::config::LoadConfigFile(path, config.get(), [&](ConfigChecker& checker) {
       it->second.check(*config, checker);
     });
-    if (args[0] == "print") {
+    if (cli.subcommand() == "print") {
       std::cout << gw::config::ConfigToText(*config);
     } else {
       std::cout << path << ": ok\n";

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
                               "Evaluation success of several runs on one plot (PNG).");
   cli.AddFlag("out", "PNG", "the picture to write", "");
   cli.AddFlag("x", "AXIS", "wall (minutes of training) or steps (training env steps)", "wall");
-  cli.AllowPositional("RUN_DIR[=LABEL] ...");
+  cli.AllowPositional("RUN_DIR", "run folders, each optionally RUN_DIR=LABEL to name its curve");
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     if (!cli.IsSet("out")) throw gw::deploy::UsageError("--out is required");
     if (cli.positional().empty()) throw gw::deploy::UsageError("name at least one run dir");

@@ -360,42 +360,51 @@ int Reach(const gw::deploy::CommandLine& cli) {
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
-  cli.AllowPositional("run | sweep | reach | export-vessel");
   cli.AddFlag("vessel", "NAME|FILE",
               "porcine_liver_v1, porcine_liver_v2 or a centreline JSON file (default: the "
               "config's task.vessel)",
               "");
   cli.AddFlag("wire", "NAME|FILE", "radifocus_m, steve_parity or a WireConfig text file",
               "radifocus_m");
-  cli.AddFlag("actions", "FILE|random|wiggle", "action CSV or a built-in policy", "random");
-  cli.AddFlag("steps", "N", "control steps (default: all rows of an action CSV)", "300");
-  cli.AddFlag("seed", "S", "seed of the random policy", "1");
-  cli.AddFlag("out", "DIR|FILE", "output folder (run, sweep, reach) or JSON file (export-vessel)",
-              "gw-sim-out");
-  cli.AddFlag("angle-step-deg", "DEG", "sweep: base angles every DEG degrees", "15");
-  cli.AddFlag("push-mm", "MM", "sweep: how far to push after turning", "60");
-  cli.AddFlag("branch", "NAME", "reach: only this branch (default: every navigable one)", "");
-  cli.AddFlag("max-steps", "N", "reach: control steps per branch at most", "600");
-  cli.AddSwitch("video", "also write a synthetic fluoroscopy video, DIR/fluoro.avi");
   cli.AddFlag("config", "FILE", "actor config whose task and sim blocks are used",
               gw::deploy::DefaultConfigPath("actor_worker"));
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
+
+  gw::deploy::CommandLine& run =
+      cli.AddSubcommand("run", "Drives the wire with an action script or a built-in policy.");
+  run.AddFlag("actions", "FILE|random|wiggle", "action CSV or a built-in policy", "random");
+  run.AddFlag("steps", "N", "control steps; an action CSV runs all its rows unless given", "300");
+  run.AddFlag("seed", "S", "seed of the random policy", "1");
+  run.AddFlag("out", "DIR", "output folder", "gw-sim-out");
+  run.AddSwitch("video", "also write a synthetic fluoroscopy video, DIR/fluoro.avi");
+
+  gw::deploy::CommandLine& sweep = cli.AddSubcommand(
+      "sweep", "Turns the base to each angle, pushes, and maps where the tip went.");
+  sweep.AddFlag("angle-step-deg", "DEG", "base angles every DEG degrees", "15");
+  sweep.AddFlag("push-mm", "MM", "how far to push after turning", "60");
+  sweep.AddFlag("out", "DIR", "output folder", "gw-sim-out");
+
+  gw::deploy::CommandLine& reach =
+      cli.AddSubcommand("reach", "Steers the tip into each branch and records how deep it gets.");
+  reach.AddFlag("branch", "NAME", "only this branch (default: every navigable one)", "");
+  reach.AddFlag("max-steps", "N", "control steps per branch at most", "600");
+  reach.AddFlag("out", "DIR", "output folder", "gw-sim-out");
+
+  gw::deploy::CommandLine& export_vessel =
+      cli.AddSubcommand("export-vessel", "Writes the vessel model as a centreline JSON file.");
+  export_vessel.AddFlag("out", "FILE", "the JSON file to write", "vessel.json");
+
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-sim", -1, cli.Get("log-level"));
-    if (cli.positional().size() != 1)
-      throw UsageError("expected 'run', 'sweep', 'reach' or 'export-vessel'");
-    const std::string command = cli.positional()[0];
-    if (command == "run") return Run(cli);
-    if (command == "sweep") return Sweep(cli);
-    if (command == "reach") return Reach(cli);
-    if (command == "export-vessel") {
-      const gw::sim::VesselSpec spec = gw::sim::LoadVesselSpec(ReadSetup(cli).vessel);
-      std::ofstream json(cli.Get("out"));
-      json << gw::sim::VesselToJson(spec);
-      json.close();
-      if (!json) throw std::runtime_error("cannot write " + cli.Get("out"));
-      return 0;
-    }
-    throw UsageError("unknown command '" + command + "'");
+    const std::string command = cli.subcommand();
+    if (command == "run") return Run(run);
+    if (command == "sweep") return Sweep(sweep);
+    if (command == "reach") return Reach(reach);
+    const gw::sim::VesselSpec spec = gw::sim::LoadVesselSpec(ReadSetup(export_vessel).vessel);
+    std::ofstream json(export_vessel.Get("out"));
+    json << gw::sim::VesselToJson(spec);
+    json.close();
+    if (!json) throw std::runtime_error("cannot write " + export_vessel.Get("out"));
+    return 0;
   });
 }

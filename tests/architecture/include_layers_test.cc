@@ -142,6 +142,7 @@ std::string PackageOf(const std::string& header) {
       {"benchmark/", "benchmark"},
       {"httplib.h", "httplib"},
       {"CLI/", "cli11"},
+      {"zlib.h", "zlib"},
       {"openssl/", "openssl"}};
   size_t best = 0;
   std::string package;

@@ -129,26 +129,30 @@ int RunStatus(gw::dds::Participant& p, uint32_t instances,
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-wire-peer", "Test peer for the gwnav wire contract.");
-  cli.AllowPositional("echo|discover|weights|status");
   cli.AddFlag("domain", "N", "DDS domain id", "0");
   cli.AddFlag("transport", "PROFILE", "DDS transport profile", "loopback");
   cli.AddFlag("dds-profiles", "FILE", "QoS profiles file (default: the installed one)");
   cli.AddFlag("name", "NAME", "participant name", "gw-wire-peer");
   cli.AddFlag("seconds", "S", "stop after this long at the latest", "60");
-  cli.AddFlag("expect", "N", "discover: participants to wait for", "1");
-  cli.AddFlag("floats", "N", "weights: parameter count", "300000");
-  cli.AddFlag("version", "V", "weights: version (also the content seed)", "1");
-  cli.AddFlag("instances", "N", "status: ActorStatus instances", "30");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "warn");
+  cli.AddSubcommand("echo", "Republishes every sample of the gwnav topics on <topic>/echo.");
+  cli.AddSubcommand("discover", "Waits for participants to appear.")
+      .AddFlag("expect", "N", "participants to wait for", "1");
+  gw::deploy::CommandLine& weights =
+      cli.AddSubcommand("weights", "Publishes one PolicyWeights sample.");
+  weights.AddFlag("floats", "N", "parameter count", "300000");
+  weights.AddFlag("version", "V", "version (also the content seed)", "1");
+  cli.AddSubcommand("status", "Publishes ActorStatus instances.")
+      .AddFlag("instances", "N", "ActorStatus instances", "30");
   try {
     if (!cli.Parse(argc, argv)) {
       std::cout << cli.Usage();
       return 0;
     }
-    if (cli.positional().size() != 1) throw gw::deploy::UsageError("expected one mode");
     gw::deploy::InitLogging("wire_peer", static_cast<int>(getpid()), cli.Get("log-level"));
     ShutdownSignal::Install();
-    const std::string mode = cli.positional()[0];
+    const std::string mode = cli.subcommand();
+    const gw::deploy::CommandLine& flags = cli.chosen();
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::milliseconds(static_cast<int64_t>(
                               cli.GetDouble("seconds") * 1000));
@@ -160,18 +164,18 @@ int main(int argc, char** argv) {
     gw::dds::Participant participant(options);
     if (mode == "echo") return RunEcho(participant, deadline);
     if (mode == "discover") {
-      return RunDiscover(participant, static_cast<size_t>(cli.GetInt("expect", 0, 1000)),
+      return RunDiscover(participant, static_cast<size_t>(flags.GetInt("expect", 0, 1000)),
                          deadline);
     }
     if (mode == "weights") {
-      return RunWeights(participant, static_cast<size_t>(cli.GetInt("floats", 1, 100000000)),
-                        static_cast<uint64_t>(cli.GetInt("version", 0, INT64_MAX)), deadline);
+      return RunWeights(participant, static_cast<size_t>(flags.GetInt("floats", 1, 100000000)),
+                        static_cast<uint64_t>(flags.GetInt("version", 0, INT64_MAX)), deadline);
     }
     if (mode == "status") {
-      return RunStatus(participant, static_cast<uint32_t>(cli.GetInt("instances", 1, 1000)),
+      return RunStatus(participant, static_cast<uint32_t>(flags.GetInt("instances", 1, 1000)),
                        deadline);
     }
-    throw gw::deploy::UsageError("unknown mode '" + mode + "'");
+    throw std::logic_error("mode '" + mode + "' is declared but not handled");
   } catch (const gw::deploy::UsageError& e) {
     std::cerr << "gw-wire-peer: " << e.what() << "\n\n" << cli.Usage();
     return 2;
