@@ -33,7 +33,9 @@ class CArm {
   Eigen::Vector2d ProjectToDetector(const Eigen::Vector3d& p_world_mm) const;
   // Image-plane coordinates at the isocentre scale (mm): detector / magnification.
   Eigen::Vector2d ToIsocenterMm(const Eigen::Vector3d& p_world_mm) const;
-  // Pixel coordinates (column, row) with row 0 at the top (cranial end up).
+  // Pixel coordinates (u = column, v = row) with v growing downwards (cranial end up),
+  // measured from the top-left corner of the image: the centre of the top-left pixel is
+  // (0.5, 0.5) and the detector's centre is (width / 2, height / 2).
   Eigen::Vector2d ToPixel(const Eigen::Vector3d& p_world_mm) const;
   // Local magnification at depth of a point (for drawing radii).
   double MagnificationAt(const Eigen::Vector3d& p_world_mm) const;
