@@ -15,7 +15,7 @@ void InitLogging(std::string_view role, int id, std::string_view level) {
                      std::string(level) + "'");
   }
   std::string tag(role);
-  if (id >= 0) tag += ":" + std::to_string(id);
+  if (id >= 0) tag.append(":").append(std::to_string(id));  // append: GCC 12 -Wrestrict, PR 105651
   // spdlog patterns treat '%' as a flag: escape it in the role.
   std::string escaped;
   for (char c : tag) escaped += (c == '%') ? std::string("%%") : std::string(1, c);

@@ -17,6 +17,9 @@ int RunMain(CommandLine& cli, int argc, char** argv, const std::function<int()>&
   } catch (const UsageError& e) {
     std::cerr << cli.program() << ": " << e.what() << "\n\n" << cli.Usage();
     return kExitUsageError;
+  } catch (const InputError& e) {
+    std::cerr << cli.program() << ": " << e.what() << "\n";
+    return kExitUsageError;
   } catch (const gw::config::ConfigError& e) {
     for (const std::string& problem : e.problems())
       std::cerr << cli.program() << ": " << problem << "\n";

@@ -57,6 +57,12 @@ TEST(RunMain, MapsEveryKindOfFailureToItsExitCode) {
   EXPECT_EQ(err,
             "gw-test: a.pbtxt:3:1: x must be > 0, got -1\ngw-test: a.pbtxt:4:1: y is not set\n");
 
+  EXPECT_EQ(
+      RunWith(
+          {}, []() -> int { throw InputError("frames/: no image files in the folder"); }, &err),
+      kExitUsageError);
+  EXPECT_EQ(err, "gw-test: frames/: no image files in the folder\n") << "no usage text";
+
   EXPECT_EQ(RunWith(
                 {}, []() -> int { throw std::runtime_error("cannot write out.csv"); }, &err),
             kExitRuntimeError);
