@@ -14,7 +14,7 @@
 #include "deploy/runtime/run_main.h"
 #include "learner/learning/learner_config.h"
 #include "manipulator_agent/manipulator_agent_config.h"
-#include "tracker/tracker_config.h"
+#include "tracker/core/tracker_config.h"
 
 namespace {
 

@@ -15,3 +15,7 @@ target_compile_options(learner_bench PRIVATE ${GWNAV_WARNINGS})
 add_executable(ingest_bench ingest_bench.cc)
 target_link_libraries(ingest_bench PRIVATE learner runtime)
 target_compile_options(ingest_bench PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(tracker_bench tracker_bench.cc)
+target_link_libraries(tracker_bench PRIVATE tracker_synthetic sim_core runtime)
+target_compile_options(tracker_bench PRIVATE ${GWNAV_WARNINGS})

@@ -16,7 +16,7 @@
 #include "learner/learning/learner_config.h"
 #include "manipulator_agent/manipulator_agent_config.h"
 #include "tests/support/child_process.h"
-#include "tracker/tracker_config.h"
+#include "tracker/core/tracker_config.h"
 
 namespace {
 

@@ -1,0 +1,79 @@
+// gw-tracker as a researcher runs it on a recording: a folder of frames in, tracking.csv and
+// overlay.avi out; bad recordings meet exit code 2 and a line that names the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "tests/support/child_process.h"
+#include "tests/tracker/analytic_frames.h"
+
+namespace {
+
+namespace t = gw::testing;
+using namespace std::chrono_literals;
+
+std::string GwTracker() { return t::ExecutableDir() + "/gw-tracker"; }
+
+// Frames of a wire advancing from the default config's insertion point (303.81, 331.82).
+void WriteFrames(const std::string& dir, int count) {
+  std::filesystem::create_directories(dir);
+  const Eigen::Vector2d base(303.81, 345.0);
+  for (int k = 0; k < count; ++k) {
+    const Eigen::Vector2d tip = base + Eigen::Vector2d(0.5 * k, -120 - 3.0 * k);
+    const cv::Mat frame = gw::tracker::testing::RenderAnalytic(
+        512, 512, {{{base, tip}, 2.225, 1.0}}, 0.8, 2.0, static_cast<uint64_t>(k));
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%03d.png", k);
+    ASSERT_TRUE(cv::imwrite(dir + name, frame));
+  }
+}
+
+TEST(GwTrackerCli, TracksAFolderOfFramesIntoCsvAndOverlayVideo) {
+  const std::string dir = t::MakeTempDir("gw_tracker_cli");
+  WriteFrames(dir + "/frames", 6);
+  t::ChildProcess run({GwTracker(), "track", "--frames", dir + "/frames", "--out", dir + "/out",
+                       "--log-level", "warn"},
+                      dir + "/run.log");
+  ASSERT_EQ(run.WaitExit(60s), 0) << run.Output();
+  std::ifstream csv(dir + "/out/tracking.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(
+      header.rfind("frame,tip_valid,confidence,tip_u_px,tip_v_px,tip_x_mm,tip_z_mm,x1_mm,z1_mm", 0),
+      0u)
+      << header;
+  int rows = 0, valid = 0;
+  while (std::getline(csv, row)) {
+    ++rows;
+    valid += row.rfind(std::to_string(rows - 1) + ",1,", 0) == 0;
+  }
+  EXPECT_EQ(rows, 6);
+  EXPECT_EQ(valid, 6);
+  EXPECT_GT(std::filesystem::file_size(dir + "/out/overlay.avi"), 10000u);
+}
+
+TEST(GwTrackerCli, BadRecordingsExitWithCodeTwoAndSayWhy) {
+  const std::string dir = t::MakeTempDir("gw_tracker_cli_bad");
+  std::filesystem::create_directories(dir + "/empty");
+  WriteFrames(dir + "/mixed", 2);
+  std::ofstream(dir + "/mixed/notes.txt") << "not a frame\n";
+  std::filesystem::create_directories(dir + "/corrupt");
+  std::ofstream(dir + "/corrupt/frame_000.png") << "truncated";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {dir + "/empty", "no image files in the folder"},
+      {dir + "/mixed", "notes.txt: not an image file"},
+      {dir + "/corrupt", "frame_000.png: cannot be decoded as an image"},
+      {dir + "/missing.avi", "missing.avi: no such video file"},
+  };
+  for (const auto& [frames, message] : cases) {
+    t::ChildProcess run({GwTracker(), "track", "--frames", frames, "--out", dir + "/out"},
+                        dir + "/bad.log");
+    EXPECT_EQ(run.WaitExit(60s), 2) << frames << "\n" << run.Output();
+    EXPECT_NE(run.Output().find(message), std::string::npos) << run.Output();
+  }
+}
+
+}  // namespace

@@ -1,0 +1,181 @@
+// gw-tracker: the fluoroscopy tracker.
+//
+//   gw-tracker track --frames DIR|VIDEO [--config F] --out OUT
+//       tracks every frame of a recording: OUT/tracking.csv (tracker/io/tracking_csv.h) and
+//       OUT/overlay.avi (each frame with the tracked wire, its points and the tip; red with the
+//       reason where the tip is not valid)
+//   gw-tracker overlay --frame F.png --vessel V [--config F] --out O.png
+//       the vessel tree projected by the config's C-arm (imaging) over a frame, and the
+//       configured insertion point, to check the registration by eye
+//
+// Exit codes: 0 done, 1 a file could not be written, 2 a bad flag, config or input (an
+// unreadable or empty frame folder, a frame the tracker refuses, named with the reason).
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "deploy/runtime/command_line.h"
+#include "deploy/runtime/logging.h"
+#include "deploy/runtime/process_config.h"
+#include "deploy/runtime/run_main.h"
+#include "idl/config/config_loader.h"
+#include "sim_core/anatomy/vessel_file.h"
+#include "sim_core/imaging/carm.h"
+#include "tracker/core/frame_check.h"
+#include "tracker/core/image_plane.h"
+#include "tracker/core/tracker_config.h"
+#include "tracker/core/wire_tracker.h"
+#include "tracker/io/frame_source.h"
+#include "tracker/io/overlay.h"
+#include "tracker/io/tracking_csv.h"
+
+namespace {
+
+using gw::deploy::InputError;
+
+gw::config::TrackerConfig LoadConfig(const gw::deploy::CommandLine& cli) {
+  gw::config::TrackerConfig config;
+  gw::config::LoadConfigFile(cli.Get("config"), &config, [&](gw::config::ConfigChecker& checker) {
+    gw::tracker::CheckTrackerConfig(config, checker);
+  });
+  return config;
+}
+
+int Track(const gw::deploy::CommandLine& cli) {
+  const gw::config::TrackerConfig config = LoadConfig(cli);
+  if (!cli.IsSet("frames")) throw gw::deploy::UsageError("--frames is required");
+  if (!cli.IsSet("out")) throw gw::deploy::UsageError("--out is required");
+  std::unique_ptr<gw::tracker::FrameSource> source;
+  try {
+    source = gw::tracker::OpenFramesPath(cli.Get("frames"), config.source().frame_rate_hz());
+  } catch (const gw::tracker::FrameSourceError& e) {
+    throw InputError(e.what());
+  }
+  const std::filesystem::path out = cli.Get("out");
+  std::filesystem::create_directories(out);
+  gw::tracker::TrackingCsv csv((out / "tracking.csv").string(), config.num_points());
+  cv::VideoWriter video;
+  gw::tracker::WireTracker tracker(config);
+  spdlog::info("tracking {}", source->Describe());
+
+  uint64_t frames = 0, valid = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_report = start;
+  cv::Mat oriented;
+  while (true) {
+    std::optional<gw::tracker::SourceFrame> frame;
+    try {
+      frame = source->Next();
+    } catch (const gw::tracker::FrameSourceError& e) {
+      throw InputError(e.what());
+    }
+    if (!frame) break;
+    const std::string which =
+        frame->name.empty() ? "frame " + std::to_string(frame->index) : frame->name;
+    try {
+      gw::tracker::CheckFrame(frame->image, config.limits());
+    } catch (const gw::tracker::FrameError& e) {
+      throw InputError(cli.Get("frames") + ": " + which + ": " + e.what());
+    }
+    gw::tracker::OrientFrame(frame->image, config.orientation(), &oriented);
+    const gw::tracker::TrackResult& result = tracker.Track(oriented);
+    csv.Write(frame->index, result);
+    valid += result.tip_valid ? 1 : 0;
+    ++frames;
+    const cv::Mat picture = gw::tracker::DrawTracking(oriented, result, tracker.plane());
+    if (!video.isOpened()) {
+      const std::string path = (out / "overlay.avi").string();
+      video.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), config.source().frame_rate_hz(),
+                 picture.size(), true);
+      if (!video.isOpened()) throw std::runtime_error(path + ": cannot write");
+    }
+    if (picture.size() != cv::Size(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)),
+                                   static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT))) &&
+        video.get(cv::CAP_PROP_FRAME_WIDTH) > 0) {
+      throw InputError(cli.Get("frames") + ": " + which +
+                       ": a frame of another size than the first");
+    }
+    video.write(picture);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_report > std::chrono::seconds(5)) {
+      spdlog::info("{} frames, tip valid in {:.1f} %, {:.0f} frames/s", frames,
+                   100.0 * valid / frames,
+                   frames / std::chrono::duration<double>(now - start).count());
+      last_report = now;
+    }
+  }
+  csv.Close();
+  if (frames == 0) throw InputError(cli.Get("frames") + ": no frames could be read");
+  spdlog::info("{} frames, tip valid in {:.1f} %: {}", frames, 100.0 * valid / frames,
+               out.string());
+  return 0;
+}
+
+int Overlay(const gw::deploy::CommandLine& cli) {
+  const gw::config::TrackerConfig config = LoadConfig(cli);
+  if (!cli.IsSet("frame") || !cli.IsSet("vessel") || !cli.IsSet("out"))
+    throw gw::deploy::UsageError("--frame, --vessel and --out are required");
+  cv::Mat raw = cv::imread(cli.Get("frame"), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  if (raw.empty()) throw InputError(cli.Get("frame") + ": cannot be read as an image");
+  try {
+    gw::tracker::CheckFrame(raw, config.limits());
+  } catch (const gw::tracker::FrameError& e) {
+    throw InputError(cli.Get("frame") + ": " + e.what());
+  }
+  cv::Mat frame;
+  gw::tracker::OrientFrame(raw, config.orientation(), &frame);
+  const gw::sim::VesselTree vessel(gw::sim::LoadVesselSpec(cli.Get("vessel")));
+  const gw::sim::CArm carm(gw::sim::CArmFromConfig(config.imaging(), vessel));
+  const gw::tracker::ImagePlane plane(config);
+  gw::tracker::TrackResult nothing;
+  cv::Mat picture = gw::tracker::DrawTracking(frame, nothing, plane);
+  for (const auto& segment : vessel.segments()) {
+    // Each segment's axis and its two walls, as the C-arm projects them.
+    const Eigen::Vector2d a = carm.ToPixel(segment.a_mm), b = carm.ToPixel(segment.b_mm);
+    gw::tracker::DrawPolyline({a, b}, cv::Scalar(255, 200, 0), 1, &picture);
+    const Eigen::Vector2d d =
+        (b - a).norm() > 0 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d(1, 0);
+    const Eigen::Vector2d n(-d.y(), d.x());
+    const double px_per_mm = carm.MagnificationAt(segment.a_mm) / carm.geometry().pixel_pitch_mm;
+    for (double side : {-1.0, 1.0}) {
+      gw::tracker::DrawPolyline(
+          {a + side * segment.ra_mm * px_per_mm * n, b + side * segment.rb_mm * px_per_mm * n},
+          cv::Scalar(0, 140, 255), 1, &picture);
+    }
+  }
+  const Eigen::Vector2d insertion = carm.ToPixel(vessel.insertion().point_mm);
+  cv::circle(picture, cv::Point(static_cast<int>(insertion.x()), static_cast<int>(insertion.y())),
+             6, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+  if (!cv::imwrite(cli.Get("out"), picture))
+    throw std::runtime_error(cli.Get("out") + ": cannot write");
+  spdlog::info(
+      "vessel insertion at pixel ({:.1f}, {:.1f}); config insertion_u/v_px ({:.1f}, {:.1f})",
+      insertion.x(), insertion.y(), config.insertion_u_px(), config.insertion_v_px());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gw::deploy::CommandLine cli("gw-tracker", "Tracks the guidewire in fluoroscopy frames.");
+  cli.AddFlag("config", "FILE", "tracker config", gw::deploy::DefaultConfigPath("tracker"));
+  cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
+  gw::deploy::CommandLine& track =
+      cli.AddSubcommand("track", "Tracks a recording: OUT/tracking.csv and OUT/overlay.avi.");
+  track.AddFlag("frames", "DIR|VIDEO", "a folder of images (name order) or a video file");
+  track.AddFlag("out", "DIR", "output folder");
+  gw::deploy::CommandLine& overlay =
+      cli.AddSubcommand("overlay", "Draws the registered vessel tree over a frame.");
+  overlay.AddFlag("frame", "FILE", "an image");
+  overlay.AddFlag("vessel", "NAME|FILE", "porcine_liver_v1, porcine_liver_v2 or a JSON file");
+  overlay.AddFlag("out", "PNG", "the picture to write");
+  return gw::deploy::RunMain(cli, argc, argv, [&] {
+    gw::deploy::InitLogging("gw-tracker", -1, cli.Get("log-level"));
+    if (cli.subcommand() == "track") return Track(track);
+    return Overlay(overlay);
+  });
+}
