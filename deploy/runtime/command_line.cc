@@ -37,7 +37,6 @@ struct CommandLine::Impl {
   std::map<std::string, Flag> flags;
   std::vector<std::unique_ptr<CommandLine>> subcommands;
   std::vector<std::string> positional;
-  const CommandLine* help_asked_of = nullptr;  // set by Parse when --help came
 
   std::string Path() const { return name.empty() ? program : Concat(program, " ", name); }
 
@@ -165,10 +164,7 @@ bool CommandLine::Parse(int argc, const char* const* argv) {
   try {
     impl_->app->parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
-    impl_->help_asked_of = impl_->Chosen();
-    return false;
-  } catch (const CLI::CallForAllHelp&) {
-    return false;
+    return false;  // Usage() then describes the subcommand it came after, if any
   } catch (const CLI::ArgumentMismatch& e) {
     const std::string_view message = e.what();
     if (message.size() > kFlagOverrideSuffix.size() && message.ends_with(kFlagOverrideSuffix)) {
@@ -238,8 +234,7 @@ bool CommandLine::GetSwitch(const std::string& name) const {
 const std::vector<std::string>& CommandLine::positional() const { return impl_->positional; }
 
 std::string CommandLine::Usage() const {
-  const CommandLine* about = impl_->help_asked_of;
-  if (about == nullptr) about = impl_->Chosen();
+  const CommandLine* about = impl_->Chosen();
   // CLI11 prefixes a subcommand's usage line with the name it is given: "gw-sim sweep".
   return about == nullptr ? impl_->app->help() : about->impl_->app->help(impl_->program);
 }
