@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc.hpp>
 
@@ -29,6 +30,13 @@ double Median(std::vector<double> values) {
   const auto mid = values.begin() + static_cast<long>(values.size() / 2);
   std::nth_element(values.begin(), mid, values.end());
   return *mid;
+}
+
+// "13.58": for the reasons a frame gives.
+std::string Decimals(double value, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
 }
 
 double PolylineLength(const std::vector<Eigen::Vector2d>& points) {
@@ -64,12 +72,18 @@ WireTracker::WireTracker(const gw::config::TrackerConfig& config)
       plane_(config),
       ridge_(config.ridge()),
       tip_filter_(config.tip_filter()),
-      wire_radius_px_(0.5 * config.wire_diameter_mm() * plane_.px_per_mm()) {}
+      wire_radius_px_(0.5 * config.wire_diameter_mm() * plane_.px_per_mm()) {
+  // The search window's margin around the last wire: the tip may move a whole gate, the ridge
+  // filter needs its support, and the insertion its search radius.
+  double max_sigma_px = 0;
+  for (double sigma : config_.ridge().sigmas_px()) max_sigma_px = std::max(max_sigma_px, sigma);
+  search_margin_px_ = tip_filter_.gate_mm() * plane_.px_per_mm() + 4 * max_sigma_px +
+                      config_.insertion_search_radius_px();
+}
 
 void WireTracker::Reset() {
   tip_filter_ = TipFilter(config_.tip_filter());
-  last_wire_px_.clear();
-  frames_ = 0;
+  result_ = TrackResult{};
 }
 
 void WireTracker::Fail(std::string reason) {
@@ -80,82 +94,74 @@ void WireTracker::Fail(std::string reason) {
 
 cv::Rect WireTracker::SearchWindow(const cv::Size& size) const {
   const cv::Rect full(0, 0, size.width, size.height);
-  if (!tip_filter_.tracking() || last_wire_px_.empty()) return full;
-  // Around the last wire and the insertion, wide enough for the tip to move a whole gate and
-  // for the ridge filter's support.
+  const std::vector<Eigen::Vector2d>& last_wire_px = result_.wire_px;  // the previous frame's
+  if (!tip_filter_.tracking() || last_wire_px.empty()) return full;
   double lo_u = plane_.insertion_px().x(), hi_u = lo_u;
   double lo_v = plane_.insertion_px().y(), hi_v = lo_v;
-  for (const auto& p : last_wire_px_) {
+  for (const auto& p : last_wire_px) {
     lo_u = std::min(lo_u, p.x()), hi_u = std::max(hi_u, p.x());
     lo_v = std::min(lo_v, p.y()), hi_v = std::max(hi_v, p.y());
   }
-  double max_sigma = 0;
-  for (double s : config_.ridge().sigmas_px()) max_sigma = std::max(max_sigma, s);
-  const double margin = tip_filter_.gate_mm() * plane_.px_per_mm() + 4 * max_sigma +
-                        config_.insertion_search_radius_px();
-  const cv::Rect window(static_cast<int>(std::floor(lo_u - margin)),
-                        static_cast<int>(std::floor(lo_v - margin)),
-                        static_cast<int>(std::ceil(hi_u - lo_u + 2 * margin)),
-                        static_cast<int>(std::ceil(hi_v - lo_v + 2 * margin)));
+  const double m = search_margin_px_;
+  const cv::Rect window(static_cast<int>(std::floor(lo_u - m)),
+                        static_cast<int>(std::floor(lo_v - m)),
+                        static_cast<int>(std::ceil(hi_u - lo_u + 2 * m)),
+                        static_cast<int>(std::ceil(hi_v - lo_v + 2 * m)));
   return window & full;
 }
 
 const TrackResult& WireTracker::Track(const cv::Mat& frame) {
   CV_Assert(frame.type() == CV_8UC1 || frame.type() == CV_16UC1);
+  // The window comes from the previous frame's result, before it is replaced.
+  const cv::Rect window = SearchWindow(frame.size());
+  const uint64_t frame_index = result_.frame_index + 1;
   result_ = TrackResult{};
-  result_.frame_index = ++frames_;
+  result_.frame_index = frame_index;
   const std::optional<Eigen::Vector2d> prediction = tip_filter_.Predict();
+  // Every way a frame fails to give a tip: no points, the reason, a miss for the filter.
+  auto reject = [&](std::string reason) -> const TrackResult& {
+    Fail(std::move(reason));
+    tip_filter_.Miss();
+    return result_;
+  };
 
   double lo = 0, hi = 0;
   cv::minMaxLoc(frame, &lo, &hi);
   const double counts = frame.type() == CV_8UC1 ? 1.0 : 257.0;  // one 8-bit count
   if (hi - lo < 4 * counts) {
-    Fail("flat frame (every pixel within " + std::to_string(static_cast<int>((hi - lo) / counts)) +
-         " counts): no image content");
-    tip_filter_.Miss();
-    last_wire_px_.clear();
-    return result_;
+    return reject("flat frame (every pixel within " +
+                  std::to_string(static_cast<int>((hi - lo) / counts)) +
+                  " counts): no image content");
   }
 
-  const cv::Rect window = SearchWindow(frame.size());
   result_.window = window;
-  if (!FindWire(frame, window, prediction)) {
+  if (!FindWire(frame, window, prediction)) {  // FindWire gave the reason
     tip_filter_.Miss();
-    last_wire_px_.clear();
     return result_;
   }
-  last_wire_px_ = result_.wire_px;
   result_.tip_mm = plane_.ToPlaneMm(result_.tip_px);
 
   // The gate, the border, the length, the confidence.
   if (prediction && !tip_filter_.Accepts(result_.tip_mm)) {
-    Fail("tip " + std::to_string((result_.tip_mm - *prediction).norm()).substr(0, 5) +
-         " mm from its prediction, beyond the gate");
-    tip_filter_.Miss();
-    return result_;
+    return reject("tip " + Decimals((result_.tip_mm - *prediction).norm(), 2) +
+                  " mm from its prediction, beyond the gate");
   }
   const double border = 2 * wire_radius_px_ + 1;
   if (result_.tip_px.x() < border || result_.tip_px.y() < border ||
       result_.tip_px.x() > frame.cols - border || result_.tip_px.y() > frame.rows - border) {
-    Fail("wire reaches the edge of the image: the tip may be outside the view");
-    tip_filter_.Miss();
-    return result_;
+    return reject("wire reaches the edge of the image: the tip may be outside the view");
   }
   std::vector<Eigen::Vector2d> wire_mm;
   wire_mm.reserve(result_.wire_px.size());
   for (const auto& p : result_.wire_px) wire_mm.push_back(plane_.ToPlaneMm(p));
   if (PolylineLength(wire_mm) < config_.min_wire_length_mm()) {
-    Fail("ridge at the insertion point shorter than min_wire_length_mm: no wire in view");
-    tip_filter_.Miss();
-    return result_;
+    return reject("ridge at the insertion point shorter than min_wire_length_mm: no wire in view");
   }
   if (prediction) {
     result_.confidence *= 1.0 - 0.5 * (result_.tip_mm - *prediction).norm() / tip_filter_.gate_mm();
   }
   if (result_.confidence < config_.min_confidence()) {
-    Fail("confidence " + std::to_string(result_.confidence).substr(0, 4) + " below min_confidence");
-    tip_filter_.Miss();
-    return result_;
+    return reject("confidence " + Decimals(result_.confidence, 2) + " below min_confidence");
   }
   tip_filter_.Update(result_.tip_mm);
   result_.tip_valid = true;
@@ -278,23 +284,32 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
   // The tip along the wire: the half-way point between the wire's level and the local
   // background just beyond the end is the edge of the rounded end; its centre lies a radius
   // back.
-  cv::GaussianBlur(attenuation_, smooth_, cv::Size(0, 0), 1.0);
   Eigen::Vector2d tip = smooth.back();
   if (n >= 3) {
     Eigen::Vector2d t = smooth.back() - smooth[static_cast<size_t>(std::max(0, n - 4))];
     if (t.norm() > 0) {
       t.normalize();
       const double r = wire_radius_px_;
+      // The profile is read from a lightly blurred attenuation image, blurred only in the patch
+      // it reaches (8 px back, r + 9 ahead, a pixel more for interpolation): OpenCV takes the
+      // pixels beyond a patch from the window around it, so the values are the window's.
+      const int reach = static_cast<int>(std::ceil(std::max(8.0, r + 9))) + 2;
+      const cv::Rect patch =
+          cv::Rect(static_cast<int>(std::floor(tip.x())) - reach,
+                   static_cast<int>(std::floor(tip.y())) - reach, 2 * reach + 1, 2 * reach + 1) &
+          cv::Rect(0, 0, attenuation_.cols, attenuation_.rows);
+      cv::GaussianBlur(attenuation_(patch), smooth_, cv::Size(0, 0), 1.0);
+      const Eigen::Vector2d patch_origin(patch.x, patch.y);
+      auto profile = [&](double s) { return Sample(smooth_, tip + s * t - patch_origin); };
       std::vector<double> wire_level, background;
-      for (double s = -8; s <= -3; s += 0.5) wire_level.push_back(Sample(smooth_, tip + s * t));
-      for (double s = r + 3; s <= r + 9; s += 0.5)
-        background.push_back(Sample(smooth_, tip + s * t));
+      for (double s = -8; s <= -3; s += 0.5) wire_level.push_back(profile(s));
+      for (double s = r + 3; s <= r + 9; s += 0.5) background.push_back(profile(s));
       const double level = Median(wire_level), back = Median(background);
       if (level - back > 0.5 * ridge.low_threshold()) {
         const double half = 0.5 * (level + back);
-        double previous = Sample(smooth_, tip - 3 * t);
+        double previous = profile(-3);
         for (double s = -2.75; s <= r + 6; s += 0.25) {
-          const double value = Sample(smooth_, tip + s * t);
+          const double value = profile(s);
           if (previous >= half && value < half) {
             const double edge = s - 0.25 * (half - value) / (previous - value);
             tip += (edge - r) * t;

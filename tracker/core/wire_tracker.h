@@ -65,6 +65,7 @@ class WireTracker {
   const TrackResult& last() const { return result_; }
 
  private:
+  // The whole frame, or with a track the region around the previous frame's wire.
   cv::Rect SearchWindow(const cv::Size& size) const;
   // Fills wire_found, wire_px, tip_px and confidence; false (with the reason) if no wire.
   bool FindWire(const cv::Mat& frame, const cv::Rect& window,
@@ -76,9 +77,8 @@ class WireTracker {
   RidgeFilter ridge_;
   TipFilter tip_filter_;
   double wire_radius_px_;
-  uint64_t frames_ = 0;
-  TrackResult result_;
-  std::vector<Eigen::Vector2d> last_wire_px_;
+  double search_margin_px_ = 0;
+  TrackResult result_;  // also the previous frame's, which the next search window follows
   // Scratch, reused frame to frame.
   cv::Mat attenuation_, smooth_, strength_, low_, high_, labels_, mask_, skeleton_;
 };
