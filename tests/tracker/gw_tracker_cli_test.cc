@@ -62,7 +62,11 @@ TEST(GwTrackerCli, BadRecordingsExitWithCodeTwoAndSayWhy) {
   std::ofstream(dir + "/mixed/notes.txt") << "not a frame\n";
   std::filesystem::create_directories(dir + "/corrupt");
   std::ofstream(dir + "/corrupt/frame_000.png") << "truncated";
+  WriteFrames(dir + "/sizes", 2);
+  ASSERT_TRUE(
+      cv::imwrite(dir + "/sizes/frame_002.png", cv::Mat(256, 256, CV_8UC1, cv::Scalar(90))));
   const std::vector<std::pair<std::string, std::string>> cases = {
+      {dir + "/sizes", "frame_002.png: a frame of another size than the first"},
       {dir + "/empty", "no image files in the folder"},
       {dir + "/mixed", "notes.txt: not an image file"},
       {dir + "/corrupt", "frame_000.png: cannot be decoded as an image"},

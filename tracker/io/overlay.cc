@@ -24,7 +24,7 @@ void DrawPolyline(const std::vector<Eigen::Vector2d>& points_px, const cv::Scala
   }
 }
 
-cv::Mat DrawTracking(const cv::Mat& frame, const TrackResult& result, const ImagePlane& plane) {
+cv::Mat ToColour(const cv::Mat& frame) {
   cv::Mat gray;
   if (frame.type() == CV_16UC1) {
     frame.convertTo(gray, CV_8U, 1.0 / 257.0);
@@ -33,6 +33,11 @@ cv::Mat DrawTracking(const cv::Mat& frame, const TrackResult& result, const Imag
   }
   cv::Mat canvas;
   cv::cvtColor(gray, canvas, cv::COLOR_GRAY2BGR);
+  return canvas;
+}
+
+cv::Mat DrawTracking(const cv::Mat& frame, const TrackResult& result, const ImagePlane& plane) {
+  cv::Mat canvas = ToColour(frame);
   const cv::Scalar green(60, 220, 60), red(40, 40, 230), yellow(0, 220, 255), blue(230, 160, 40);
   if (result.window.area() > 0 && result.window.area() < frame.rows * frame.cols)
     cv::rectangle(canvas, result.window, blue, 1);

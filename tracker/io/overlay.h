@@ -11,7 +11,10 @@
 
 namespace gw::tracker {
 
-// A colour (CV_8UC3) copy of `frame` (8 or 16 bit) with `result` drawn on it.
+// A colour (CV_8UC3) copy of `frame` (8 or 16 bit), to draw on.
+cv::Mat ToColour(const cv::Mat& frame);
+
+// A colour copy of `frame` with `result` drawn on it.
 cv::Mat DrawTracking(const cv::Mat& frame, const TrackResult& result, const ImagePlane& plane);
 
 // Polylines in pixel coordinates (centre of the top-left pixel at (0.5, 0.5)) drawn on `canvas`

@@ -66,6 +66,7 @@ int Track(const gw::deploy::CommandLine& cli) {
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
   cv::Mat oriented;
+  cv::Size frame_size;  // of the first frame: the overlay video and the geometry are for it
   while (true) {
     std::optional<gw::tracker::SourceFrame> frame;
     try {
@@ -82,6 +83,11 @@ int Track(const gw::deploy::CommandLine& cli) {
       throw InputError(cli.Get("frames") + ": " + which + ": " + e.what());
     }
     gw::tracker::OrientFrame(frame->image, config.orientation(), &oriented);
+    if (frames == 0) frame_size = oriented.size();
+    if (oriented.size() != frame_size) {
+      throw InputError(cli.Get("frames") + ": " + which +
+                       ": a frame of another size than the first");
+    }
     const gw::tracker::TrackResult& result = tracker.Track(oriented);
     csv.Write(frame->index, result);
     valid += result.tip_valid ? 1 : 0;
@@ -92,12 +98,6 @@ int Track(const gw::deploy::CommandLine& cli) {
       video.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), config.source().frame_rate_hz(),
                  picture.size(), true);
       if (!video.isOpened()) throw std::runtime_error(path + ": cannot write");
-    }
-    if (picture.size() != cv::Size(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)),
-                                   static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT))) &&
-        video.get(cv::CAP_PROP_FRAME_WIDTH) > 0) {
-      throw InputError(cli.Get("frames") + ": " + which +
-                       ": a frame of another size than the first");
     }
     video.write(picture);
     const auto now = std::chrono::steady_clock::now();
@@ -130,9 +130,7 @@ int Overlay(const gw::deploy::CommandLine& cli) {
   gw::tracker::OrientFrame(raw, config.orientation(), &frame);
   const gw::sim::VesselTree vessel(gw::sim::LoadVesselSpec(cli.Get("vessel")));
   const gw::sim::CArm carm(gw::sim::CArmFromConfig(config.imaging(), vessel));
-  const gw::tracker::ImagePlane plane(config);
-  gw::tracker::TrackResult nothing;
-  cv::Mat picture = gw::tracker::DrawTracking(frame, nothing, plane);
+  cv::Mat picture = gw::tracker::ToColour(frame);
   for (const auto& segment : vessel.segments()) {
     // Each segment's axis and its two walls, as the C-arm projects them.
     const Eigen::Vector2d a = carm.ToPixel(segment.a_mm), b = carm.ToPixel(segment.b_mm);
@@ -147,6 +145,12 @@ int Overlay(const gw::deploy::CommandLine& cli) {
           cv::Scalar(0, 140, 255), 1, &picture);
     }
   }
+  // The configured insertion pixel (a cross) and the vessel's, as the C-arm projects it (a
+  // circle): they should coincide.
+  cv::drawMarker(picture,
+                 cv::Point(static_cast<int>(config.insertion_u_px()),
+                           static_cast<int>(config.insertion_v_px())),
+                 cv::Scalar(230, 160, 40), cv::MARKER_TILTED_CROSS, 10, 1);
   const Eigen::Vector2d insertion = carm.ToPixel(vessel.insertion().point_mm);
   cv::circle(picture, cv::Point(static_cast<int>(insertion.x()), static_cast<int>(insertion.y())),
              6, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
