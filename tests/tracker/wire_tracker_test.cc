@@ -158,5 +158,43 @@ TEST(WireTracker, AJumpBeyondTheGateIsRejectedAndTheTrackRecovers) {
   EXPECT_TRUE(recovered);
 }
 
+TEST(TipFilter, AMissForgetsTheVelocityBecauseALostTipStopsTheWire) {
+  const auto config = Config();
+  TipFilter filter(config.tip_filter());
+  for (int k = 0; k < 6; ++k) {  // 2 mm per frame up
+    filter.Predict();
+    filter.Update(Vector2d(0, 2.0 * k));
+  }
+  const Vector2d moving = *filter.Predict();
+  EXPECT_NEAR(moving.y(), 12, 0.5);  // the velocity carries the prediction on
+  filter.Miss();
+  for (int k = 0; k < 3; ++k) {
+    const Vector2d held = *filter.Predict();
+    EXPECT_NEAR(held.y(), moving.y(), 1e-9) << "miss " << k;
+    filter.Miss();
+  }
+}
+
+TEST(WireTracker, AfterAFrameWithoutATipTheWholeFrameIsSearchedAgain) {
+  auto config = Config();
+  WireTracker tracker(config);
+  const Vector2d base(256.5, 490.5);
+  const double px_per_mm = 1.0 / MmPerPx(config);
+  // The wire from below the frame's insertion point (470.5) up to length_mm above it.
+  auto frame_with_tip_at = [&](double length_mm, uint64_t seed) {
+    return RenderAnalytic(
+        512, 512, {{{base, Vector2d(256.5, 470.5 - length_mm * px_per_mm)}, kWireRadiusPx, 1.0}},
+        0.8, 2.0, seed);
+  };
+  for (int k = 0; k < 3; ++k)
+    ASSERT_TRUE(tracker.Track(frame_with_tip_at(30 + k, 40 + k)).tip_valid);
+  // A frame that shows only the first 2 mm (shorter than min_wire_length_mm): no tip, and its
+  // short wire must not become the next frame's search window.
+  EXPECT_FALSE(tracker.Track(frame_with_tip_at(2, 50)).tip_valid);
+  const TrackResult& back = tracker.Track(frame_with_tip_at(32, 51));
+  ASSERT_TRUE(back.tip_valid) << back.reason;
+  EXPECT_NEAR(back.tip_mm.y(), 32, 0.3);
+}
+
 }  // namespace
 }  // namespace gw::tracker

@@ -51,6 +51,10 @@ void TipFilter::Update(const Eigen::Vector2d& tip_mm) {
 }
 
 void TipFilter::Miss() {
+  // A frame without a tip is published with tip_valid = false, and the testbench stops the wire
+  // on it: the tip is next expected where it was last seen, not where its old velocity would
+  // have carried it over the frames it was not seen in.
+  x_.tail<2>().setZero();
   if (tracking_ && ++misses_ >= reacquire_after_frames_) {
     tracking_ = false;
     misses_ = 0;

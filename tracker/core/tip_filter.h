@@ -24,7 +24,8 @@ class TipFilter {
   bool Accepts(const Eigen::Vector2d& tip_mm) const;
   // Takes an accepted measurement.
   void Update(const Eigen::Vector2d& tip_mm);
-  // A frame without an accepted tip; after reacquire_after_frames of them the track is dropped.
+  // A frame without an accepted tip: the velocity is forgotten (a lost tip stops the wire), and
+  // after reacquire_after_frames of them the track is dropped.
   void Miss();
   bool tracking() const { return tracking_; }
   double gate_mm() const { return gate_mm_; }

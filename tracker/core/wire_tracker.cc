@@ -94,8 +94,10 @@ void WireTracker::Fail(std::string reason) {
 
 cv::Rect WireTracker::SearchWindow(const cv::Size& size) const {
   const cv::Rect full(0, 0, size.width, size.height);
+  // Only a wire that was believed is followed: after a frame without a valid tip (noise, a
+  // gated jump) its wire may be anywhere, and a window around it could cut the real one off.
   const std::vector<Eigen::Vector2d>& last_wire_px = result_.wire_px;  // the previous frame's
-  if (!tip_filter_.tracking() || last_wire_px.empty()) return full;
+  if (!tip_filter_.tracking() || !result_.tip_valid || last_wire_px.empty()) return full;
   double lo_u = plane_.insertion_px().x(), hi_u = lo_u;
   double lo_v = plane_.insertion_px().y(), hi_v = lo_v;
   for (const auto& p : last_wire_px) {
