@@ -30,6 +30,12 @@ target_include_directories(tracker_synthetic PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tracker_synthetic PUBLIC tracker_core sim_physics sim_imaging)
 target_compile_options(tracker_synthetic PRIVATE ${GWNAV_WARNINGS})
 
+add_library(tracker_registration STATIC registration/vessel_registration.cc)
+target_include_directories(tracker_registration PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(tracker_registration PUBLIC sim_anatomy sim_imaging idl_config Eigen3::Eigen
+                      ${OpenCV_LIBS})
+target_compile_options(tracker_registration PRIVATE ${GWNAV_WARNINGS})
+
 add_library(tracker_io STATIC
   io/frame_source.cc
   io/overlay.cc
@@ -38,6 +44,14 @@ target_include_directories(tracker_io PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tracker_io PUBLIC tracker_core ${OpenCV_LIBS})
 target_compile_options(tracker_io PRIVATE ${GWNAV_WARNINGS})
 
+add_library(tracker_node STATIC
+  node/frame_tracker.cc
+  node/topic_frame_source.cc
+  node/tracker_node.cc)
+target_include_directories(tracker_node PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(tracker_node PUBLIC tracker_io tracker_registration idl runtime)
+target_compile_options(tracker_node PRIVATE ${GWNAV_WARNINGS})
+
 add_executable(gw-tracker tools/gw_tracker_main.cc)
-target_link_libraries(gw-tracker PRIVATE tracker_io sim_imaging runtime)
+target_link_libraries(gw-tracker PRIVATE tracker_node runtime)
 target_compile_options(gw-tracker PRIVATE ${GWNAV_WARNINGS})

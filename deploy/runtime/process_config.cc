@@ -12,11 +12,15 @@ namespace pb = google::protobuf;
 
 void AddProcessFlags(CommandLine& cli, const std::string& role) {
   cli.AddFlag("config", "FILE", "configuration in protobuf text format", DefaultConfigPath(role));
+  AddDomainFlags(cli);
+  cli.AddFlag("log-level", "LEVEL", std::string(kLogLevels), "info");
+}
+
+void AddDomainFlags(CommandLine& cli) {
   cli.AddFlag("domain", "N", "DDS domain id 0-232 (overrides dds.domain_id)");
   cli.AddFlag("transport", "PROFILE",
               "DDS transport profile: loopback or local (overrides dds.transport_profile)");
   cli.AddSwitch("print-config", "print the effective configuration and exit");
-  cli.AddFlag("log-level", "LEVEL", std::string(kLogLevels), "info");
 }
 
 std::string DefaultConfigPath(const std::string& role) {
@@ -30,8 +34,9 @@ std::string DefaultConfigPath(const std::string& role) {
   return std::string(GWNAV_SOURCE_CONFIG_DIR) + "/" + file;
 }
 
-ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role,
-                               pb::Message* config, const gw::config::ExtraChecks& extra) {
+ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role, pb::Message* config,
+                               const gw::config::ExtraChecks& extra,
+                               const std::function<void()>& apply_flags) {
   const std::string path = cli.Get("config").empty() ? DefaultConfigPath(role) : cli.Get("config");
   gw::config::LoadConfigFile(path, config, extra);
 
@@ -49,6 +54,14 @@ ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role,
       if (cli.Get("transport").empty()) throw UsageError("--transport expects a profile name");
       dds->set_transport_profile(cli.Get("transport"));
     }
+  }
+  if (apply_flags) {
+    apply_flags();
+    // The flags may have changed what the file's checks passed: check the result again.
+    gw::config::ConfigChecker checker(path + " with the command line's flags", *config, nullptr);
+    gw::config::CheckBounds(*config, checker);
+    if (extra) extra(checker);
+    if (!checker.problems().empty()) throw gw::config::ConfigError(checker.problems());
   }
   if (cli.GetSwitch("print-config")) {
     std::cout << "# effective " << role << " configuration (from " << path << ")\n"

@@ -9,6 +9,7 @@
 
 #include <google/protobuf/message.h>
 
+#include <functional>
 #include <string>
 
 #include "deploy/runtime/command_line.h"
@@ -17,6 +18,9 @@
 namespace gw::deploy {
 
 void AddProcessFlags(CommandLine& cli, const std::string& role);
+// Only --domain, --transport and --print-config: for the process subcommand of a program whose
+// --config and --log-level are program flags shared with its offline subcommands.
+void AddDomainFlags(CommandLine& cli);
 
 // The default config file of a role: share/gwnav/config/<role>.pbtxt beside bin/, else the copy
 // in deploy/config/ of the source tree.
@@ -25,10 +29,12 @@ std::string DefaultConfigPath(const std::string& role);
 enum class ConfigAction { kRun, kPrinted };
 
 // Loads --config (or the default) into `config`, applies --domain / --transport to its "dds"
-// field, validates everything (bounds, `extra`), and prints it if --print-config was given.
-// Throws gw::config::ConfigError (file:line:col messages) or UsageError.
+// field, then `apply_flags` (a main's own flags that override config fields), validates
+// everything (bounds, `extra`, again after apply_flags), and prints it if --print-config was
+// given. Throws gw::config::ConfigError (file:line:col messages) or UsageError.
 ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role,
                                google::protobuf::Message* config,
-                               const gw::config::ExtraChecks& extra = {});
+                               const gw::config::ExtraChecks& extra = {},
+                               const std::function<void()>& apply_flags = {});
 
 }  // namespace gw::deploy

@@ -35,13 +35,13 @@ GW_TOPIC(rl::v2, ActorControl, "gw/rl/ActorControl", "actor_control_writer", "ac
 GW_TOPIC(rl::v2, EvalResult, "gw/rl/EvalResult", "eval_result_writer", "eval_result_reader", false)
 GW_TOPIC(rl::v2, TrainingStats, "gw/rl/TrainingStats", "training_stats_writer",
          "training_stats_reader", false)
-GW_TOPIC(tb::v1, FluoroFrame, "gw/tb/FluoroFrame", "fluoro_frame_writer", "fluoro_frame_reader",
+GW_TOPIC(tb::v2, FluoroFrame, "gw/tb/FluoroFrame", "fluoro_frame_writer", "fluoro_frame_reader",
          false)
-GW_TOPIC(tb::v1, TrackingPoints, "gw/tb/TrackingPoints", "tracking_points_writer",
+GW_TOPIC(tb::v2, TrackingPoints, "gw/tb/TrackingPoints", "tracking_points_writer",
          "tracking_points_reader", false)
-GW_TOPIC(tb::v1, ManipulatorCommand, "gw/tb/ManipulatorCommand",
+GW_TOPIC(tb::v2, ManipulatorCommand, "gw/tb/ManipulatorCommand",
          "manipulator_command_policy_writer", "manipulator_command_reader", false)
-GW_TOPIC(tb::v1, ManipulatorState, "gw/tb/ManipulatorState", "manipulator_state_writer",
+GW_TOPIC(tb::v2, ManipulatorState, "gw/tb/ManipulatorState", "manipulator_state_writer",
          "manipulator_state_reader", false)
 
 #undef GW_TOPIC

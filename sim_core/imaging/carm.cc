@@ -28,6 +28,18 @@ Eigen::Vector2d CArm::ToIsocenterMm(const Eigen::Vector3d& p) const {
   return ProjectToDetector(p) / magnification();
 }
 
+Eigen::Vector3d CArm::SourceMm() const {
+  return g_.isocenter_mm - g_.source_to_isocenter_mm * depth_axis_;
+}
+
+Eigen::Vector3d CArm::DetectorPointMm(const Eigen::Vector2d& px) const {
+  // ToPixel inverted at the detector plane, where the magnification is 1.
+  const double du_mm = (px.x() - 0.5 * g_.width_px) * g_.pixel_pitch_mm;
+  const double dv_mm = (0.5 * g_.height_px - px.y()) * g_.pixel_pitch_mm;
+  return g_.isocenter_mm + (g_.source_to_image_mm - g_.source_to_isocenter_mm) * depth_axis_ +
+         du_mm * u_axis_ + dv_mm * Eigen::Vector3d::UnitZ();
+}
+
 Eigen::Vector2d CArm::ToPixel(const Eigen::Vector3d& p) const {
   const Eigen::Vector2d d = ProjectToDetector(p) / g_.pixel_pitch_mm;
   return Eigen::Vector2d(0.5 * g_.width_px + d.x(), 0.5 * g_.height_px - d.y());

@@ -37,6 +37,10 @@ class CArm {
   // measured from the top-left corner of the image: the centre of the top-left pixel is
   // (0.5, 0.5) and the detector's centre is (width / 2, height / 2).
   Eigen::Vector2d ToPixel(const Eigen::Vector3d& p_world_mm) const;
+  // The X-ray source (world mm), and the point of the detector plane (world mm) that the pixel
+  // `px` images: every point of the line between them projects onto `px` (back-projection).
+  Eigen::Vector3d SourceMm() const;
+  Eigen::Vector3d DetectorPointMm(const Eigen::Vector2d& px) const;
   // Local magnification at depth of a point (for drawing radii).
   double MagnificationAt(const Eigen::Vector3d& p_world_mm) const;
   // Depth of a point along the viewing axis, from the isocentre (mm, > 0 towards the detector).

@@ -17,5 +17,10 @@ target_link_libraries(ingest_bench PRIVATE learner runtime)
 target_compile_options(ingest_bench PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(tracker_bench tracker_bench.cc)
-target_link_libraries(tracker_bench PRIVATE tracker_synthetic sim_core runtime)
+target_link_libraries(tracker_bench PRIVATE tracker_synthetic tracker_registration sim_core runtime)
 target_compile_options(tracker_bench PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(tracker_latency_bench tracker_latency_bench.cc)
+target_link_libraries(tracker_latency_bench PRIVATE tracker_synthetic idl runtime gwnav_test_support)
+target_compile_options(tracker_latency_bench PRIVATE ${GWNAV_WARNINGS})
+add_dependencies(tracker_latency_bench gw-tracker)

@@ -2,8 +2,10 @@
 // truth. Random, wiggle and straight-push episodes on the default vessel (the actor config's
 // task.vessel) and on a Y phantom, each rendered at the default photon count, at 1/4 and at 1/16
 // of it, with and without contrast; one WireTracker per sequence, OpenCV on one thread, frames
-// of the configured C-arm (512 x 512 by default). Prints one JSON object: per condition and
-// overall, the measures of tracker/synthetic/tracking_accuracy.h and the time per frame.
+// of the configured C-arm (512 x 512 by default). Every valid tip is also back-projected onto the
+// vessel (tracker/registration/) and compared with the simulator's 3-D tip and tip branch.
+// Prints one JSON object: per condition and overall, the measures of
+// tracker/synthetic/tracking_accuracy.h, the time per frame (tracking) and per back-projection.
 // Progress goes to stderr.
 #include <algorithm>
 #include <chrono>
@@ -25,6 +27,7 @@
 #include "tests/sim_core/sim_fixtures.h"
 #include "tracker/core/tracker_config.h"
 #include "tracker/core/wire_tracker.h"
+#include "tracker/registration/vessel_registration.h"
 #include "tracker/synthetic/simulated_sequence.h"
 #include "tracker/synthetic/tracking_accuracy.h"
 
@@ -49,17 +52,37 @@ struct Timing {
   }
 };
 
-std::string Json(const gw::tracker::AccuracySummary& a, const Timing& t) {
-  char buffer[640];
+struct Condition {
+  gw::tracker::TrackingAccuracy accuracy;
+  gw::tracker::BackProjectionAccuracy back_projection;
+  Timing timing, back_projection_timing;
+  void Merge(const Condition& other) {
+    accuracy.Merge(other.accuracy);
+    back_projection.Merge(other.back_projection);
+    timing.Merge(other.timing);
+    back_projection_timing.Merge(other.back_projection_timing);
+  }
+};
+
+std::string Json(const Condition& c) {
+  const gw::tracker::AccuracySummary a = c.accuracy.Summary();
+  const gw::tracker::BackProjectionSummary b = c.back_projection.Summary();
+  const Timing& t = c.timing;
+  char buffer[1024];
   std::snprintf(buffer, sizeof buffer,
                 "{\"frames\": %d, \"visible_frames\": %d, \"tip_error_mean_mm\": %.3f, "
                 "\"tip_error_p95_mm\": %.3f, \"tip_error_max_mm\": %.3f, "
                 "\"point_error_mean_mm\": %.3f, \"valid_fraction\": %.4f, "
                 "\"false_tip_fraction\": %.4f, \"ms_per_frame_p50\": %.2f, "
-                "\"ms_per_frame_p99\": %.2f, \"frames_per_s\": %.1f}",
+                "\"ms_per_frame_p99\": %.2f, \"frames_per_s\": %.1f, "
+                "\"back_projected_fraction\": %.4f, \"world_tip_error_mean_mm\": %.3f, "
+                "\"world_tip_error_p95_mm\": %.3f, \"tip_branch_agreement\": %.4f, "
+                "\"back_projection_ms_p50\": %.3f, \"back_projection_ms_p99\": %.3f}",
                 a.frames, a.visible_frames, a.tip_error_mean_mm, a.tip_error_p95_mm,
                 a.tip_error_max_mm, a.point_error_mean_mm, a.valid_fraction, a.false_tip_fraction,
-                t.Quantile(0.5), t.Quantile(0.99), t.FramesPerSecond());
+                t.Quantile(0.5), t.Quantile(0.99), t.FramesPerSecond(), b.fitted_fraction,
+                b.tip_error_mean_mm, b.tip_error_p95_mm, b.branch_agreement,
+                c.back_projection_timing.Quantile(0.5), c.back_projection_timing.Quantile(0.99));
   return buffer;
 }
 
@@ -99,9 +122,8 @@ int main(int argc, char** argv) {
                        gw::sim::VesselTree(gw::sim::LoadVesselSpec(actor.task().vessel()))});
     vessels.push_back({"y_phantom", gw::sim::VesselTree(gw::sim::testing::YBifurcation(40))});
 
-    std::map<std::string, std::pair<gw::tracker::TrackingAccuracy, Timing>> by_condition;
-    gw::tracker::TrackingAccuracy overall;
-    Timing overall_timing;
+    std::map<std::string, Condition> by_condition;
+    Condition overall;
     const auto start = Clock::now();
     for (const Vessel& vessel : vessels) {
       const gw::sim::CArm carm(gw::sim::CArmFromConfig(actor.sim().imaging(), vessel.tree));
@@ -121,40 +143,60 @@ int main(int argc, char** argv) {
             options.seed = seed;
             const gw::sim::FluoroscopyRenderer renderer(vessel.tree, carm, options);
             gw::tracker::WireTracker tracker(config);
-            gw::tracker::TrackingAccuracy accuracy;
-            Timing timing;
+            gw::tracker::VesselRegistration registration(
+                vessel.tree, carm, config.back_projection(),
+                config.tip_filter().reacquire_after_frames());
+            Condition condition;
+            std::vector<Eigen::Vector2d> points_px;
             for (size_t k = 0; k < episode.shapes_mm.size(); ++k) {
               const cv::Mat frame = gw::tracker::RenderStep(episode, renderer, k);
               const auto t0 = Clock::now();
               const gw::tracker::TrackResult& result = tracker.Track(frame);
-              timing.ms.push_back(
-                  std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+              const auto t1 = Clock::now();
+              condition.timing.ms.push_back(
+                  std::chrono::duration<double, std::milli>(t1 - t0).count());
+              points_px.clear();
+              for (const auto& p : result.points_mm)
+                points_px.push_back(tracker.plane().ToPixel(p));
+              const gw::tracker::BackProjection& fit = registration.Fit(
+                  result.tip_valid ? result.wire_px : std::vector<Eigen::Vector2d>{}, points_px);
+              condition.back_projection_timing.ms.push_back(
+                  std::chrono::duration<double, std::milli>(Clock::now() - t1).count());
+              if (result.tip_valid) {
+                condition.back_projection.Add(
+                    fit.valid, fit.valid ? fit.points_world_mm.front() : Eigen::Vector3d::Zero(),
+                    episode.tip_world_mm[k],
+                    fit.valid && gw::tracker::BranchHoldsTip(vessel.tree, fit.tip_branch,
+                                                             episode.tip_branch[k],
+                                                             episode.tip_world_mm[k]));
+              }
               const Eigen::Vector2d tip = episode.tip_px[k];
               const bool in_view = tip.x() > margin_px && tip.y() > margin_px &&
                                    tip.x() < carm.geometry().width_px - margin_px &&
                                    tip.y() < carm.geometry().height_px - margin_px;
-              accuracy.Add(in_view, episode.truth_mm[k], result.tip_valid, result.points_mm);
+              condition.accuracy.Add(in_view, episode.truth_mm[k], result.tip_valid,
+                                     result.points_mm);
             }
             char key[160];
             std::snprintf(key, sizeof key, "%s/%s/photons_%g/%s", vessel.name.c_str(),
                           gw::tracker::ManoeuvreName(manoeuvre).c_str(), photon_scale,
                           contrast ? "contrast" : "no_contrast");
-            const auto summary = accuracy.Summary();
-            std::fprintf(
-                stderr,
-                "[tracker_bench] %-48s tip %.2f mm (p95 %.2f), valid %.3f, %.1f frames/s, %.0f s\n",
-                key, summary.tip_error_mean_mm, summary.tip_error_p95_mm, summary.valid_fraction,
-                timing.FramesPerSecond(),
-                std::chrono::duration<double>(Clock::now() - start).count());
+            const auto summary = condition.accuracy.Summary();
+            const auto world = condition.back_projection.Summary();
+            std::fprintf(stderr,
+                         "[tracker_bench] %-48s tip %.2f mm (p95 %.2f), valid %.3f, %.1f "
+                         "frames/s; 3-D tip %.2f mm, branch %.3f; %.0f s\n",
+                         key, summary.tip_error_mean_mm, summary.tip_error_p95_mm,
+                         summary.valid_fraction, condition.timing.FramesPerSecond(),
+                         world.tip_error_mean_mm, world.branch_agreement,
+                         std::chrono::duration<double>(Clock::now() - start).count());
             // Conditions pool over vessels and manoeuvres by photon count and contrast.
             char pooled[96];
             std::snprintf(pooled, sizeof pooled, "photons_%g/%s", photon_scale,
                           contrast ? "contrast" : "no_contrast");
-            by_condition[pooled].first.Merge(accuracy);
-            by_condition[pooled].second.Merge(timing);
-            by_condition[std::string(key)] = {accuracy, timing};
-            overall.Merge(accuracy);
-            overall_timing.Merge(timing);
+            by_condition[pooled].Merge(condition);
+            by_condition[std::string(key)] = condition;
+            overall.Merge(condition);
           }
         }
       }
@@ -163,12 +205,10 @@ int main(int argc, char** argv) {
     json << "{\"benchmark\": \"tracker_bench\", \"frame_px\": \""
          << actor.sim().imaging().width_px() << "x" << actor.sim().imaging().height_px()
          << "\", \"default_photons_per_pixel\": " << default_photons
-         << ", \"opencv_threads\": 1, \"overall\": " << Json(overall.Summary(), overall_timing)
-         << ", \"conditions\": {";
+         << ", \"opencv_threads\": 1, \"overall\": " << Json(overall) << ", \"conditions\": {";
     bool first = true;
     for (const auto& [name, value] : by_condition) {
-      json << (first ? "" : ", ") << "\"" << name
-           << "\": " << Json(value.first.Summary(), value.second);
+      json << (first ? "" : ", ") << "\"" << name << "\": " << Json(value);
       first = false;
     }
     json << "}}\n";

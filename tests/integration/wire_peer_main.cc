@@ -61,7 +61,7 @@ void RunUntilStopped(std::chrono::steady_clock::time_point deadline,
 
 int RunEcho(gw::dds::Participant& p, std::chrono::steady_clock::time_point deadline) {
   using namespace gw::rl::v2;
-  using namespace gw::tb::v1;
+  using namespace gw::tb::v2;
   std::vector<std::unique_ptr<EchoLane>> lanes;
   lanes.push_back(std::make_unique<TypedEcho<EpisodeChunk>>(p));
   lanes.push_back(std::make_unique<TypedEcho<PolicyWeights>>(p));

@@ -37,6 +37,23 @@ TEST(CArm, PerspectiveProjectionMatchesItsClosedForm) {
   EXPECT_NEAR(CArm(lao).DepthMm(Vec3(-7, 3, 5)), 7.0, 1e-12);
 }
 
+TEST(CArm, EveryPointOfAPixelsRayProjectsOntoThatPixel) {
+  CArmGeometry g;
+  g.lao_deg = 30;
+  g.isocenter_mm = Vec3(5, -3, 12);
+  const CArm carm(g);
+  EXPECT_NEAR((carm.SourceMm() - g.isocenter_mm).norm(), g.source_to_isocenter_mm, 1e-9);
+  EXPECT_NEAR((carm.DetectorPointMm(Eigen::Vector2d(256, 256)) - carm.SourceMm()).norm(),
+              g.source_to_image_mm, 1e-9);
+  for (const Eigen::Vector2d& px :
+       {Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(300.25, 17.0), Eigen::Vector2d(511.5, 400.0)}) {
+    const Vec3 s = carm.SourceMm(), d = carm.DetectorPointMm(px);
+    for (double t : {0.5, 0.66, 0.8, 1.0}) {
+      EXPECT_LT((carm.ToPixel(s + t * (d - s)) - px).norm(), 1e-9) << "t = " << t;
+    }
+  }
+}
+
 double MeanAround(const cv::Mat& frame, const Eigen::Vector2d& px, int r) {
   const cv::Rect box(static_cast<int>(px.x()) - r, static_cast<int>(px.y()) - r, 2 * r + 1,
                      2 * r + 1);

@@ -152,14 +152,14 @@ gw::rl::v2::TrainingStats MakeTrainingStats(uint64_t seed) {
   return t;
 }
 
-gw::tb::v1::FluoroFrame MakeFluoroFrame(uint64_t seed, uint16_t width, uint16_t height) {
+gw::tb::v2::FluoroFrame MakeFluoroFrame(uint64_t seed, uint16_t width, uint16_t height) {
   Sequence s(seed);
-  gw::tb::v1::FluoroFrame f;
+  gw::tb::v2::FluoroFrame f;
   f.frame_seq(s.Next() % 100000);
   f.stamp_s(1.7e9 + static_cast<double>(s.U32() % 1000));
   f.width(width);
   f.height(height);
-  f.format(gw::tb::v1::PIXEL_MONO8);
+  f.format(gw::tb::v2::PIXEL_MONO8);
   f.pixel_pitch_mm(0.3f);
   std::vector<uint8_t> pixels(static_cast<size_t>(width) * height);
   for (auto& p : pixels) p = static_cast<uint8_t>(s.Next());
@@ -167,9 +167,9 @@ gw::tb::v1::FluoroFrame MakeFluoroFrame(uint64_t seed, uint16_t width, uint16_t 
   return f;
 }
 
-gw::tb::v1::TrackingPoints MakeTrackingPoints(uint64_t seed) {
+gw::tb::v2::TrackingPoints MakeTrackingPoints(uint64_t seed) {
   Sequence s(seed);
-  gw::tb::v1::TrackingPoints t;
+  gw::tb::v2::TrackingPoints t;
   t.frame_seq(s.Next() % 100000);
   t.stamp_s(1.7e9 + static_cast<double>(s.U32() % 1000));
   t.tip_valid(true);
@@ -177,27 +177,28 @@ gw::tb::v1::TrackingPoints MakeTrackingPoints(uint64_t seed) {
   t.confidence(0.9f);
   t.points_image_mm(s.Floats(10));
   t.points_world_mm(s.Floats(15));
+  t.tip_branch("branch_" + std::to_string(s.U32() % 10));
   return t;
 }
 
-gw::tb::v1::ManipulatorCommand MakeManipulatorCommand(uint64_t seed) {
+gw::tb::v2::ManipulatorCommand MakeManipulatorCommand(uint64_t seed) {
   Sequence s(seed);
-  gw::tb::v1::ManipulatorCommand c;
+  gw::tb::v2::ManipulatorCommand c;
   c.seq(s.Next() % 100000);
   c.stamp_s(1.7e9 + static_cast<double>(s.U32() % 1000));
-  c.mode(gw::tb::v1::COMMAND_VELOCITY);
+  c.mode(gw::tb::v2::COMMAND_VELOCITY);
   c.rotation_rad_s(s.Float() * 6.0f);
   c.translation_mm_s(s.Float() * 10.0f);
   c.source("policy");
   return c;
 }
 
-gw::tb::v1::ManipulatorState MakeManipulatorState(uint64_t seed) {
+gw::tb::v2::ManipulatorState MakeManipulatorState(uint64_t seed) {
   Sequence s(seed);
-  gw::tb::v1::ManipulatorState m;
+  gw::tb::v2::ManipulatorState m;
   m.last_command_seq(s.Next() % 100000);
   m.stamp_s(1.7e9 + static_cast<double>(s.U32() % 1000));
-  m.mode(gw::tb::v1::MANIPULATOR_MOVING);
+  m.mode(gw::tb::v2::MANIPULATOR_MOVING);
   m.homed(true);
   m.estop_latched(false);
   m.inserted_mm(s.Float() * 300 + 150);

@@ -54,7 +54,7 @@ class ImageFolderSource : public FrameSource {
       throw FrameSourceError(file.string() + ": pixel depth other than 8 or 16 bits");
     }
     SourceFrame frame{next_, static_cast<double>(next_) / frame_rate_hz_, file.filename().string(),
-                      ToSingleChannel(image)};
+                      ToSingleChannel(image), ""};
     ++next_;
     return frame;
   }
@@ -85,7 +85,7 @@ class CaptureSource : public FrameSource {
     if (next_ == 0) first_ = now;
     const double stamp_s = frame_rate_hz_ > 0 ? static_cast<double>(next_) / frame_rate_hz_
                                               : std::chrono::duration<double>(now - first_).count();
-    SourceFrame frame{next_, stamp_s, "", ToSingleChannel(image)};
+    SourceFrame frame{next_, stamp_s, "", ToSingleChannel(image), ""};
     ++next_;
     return frame;
   }

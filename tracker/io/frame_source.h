@@ -25,10 +25,14 @@ class FrameSourceError : public std::runtime_error {
 };
 
 struct SourceFrame {
-  uint64_t index = 0;  // 0, 1, 2, ... in the order read
-  double stamp_s = 0;  // seconds from the first frame (files: index / frame rate)
+  uint64_t index = 0;  // 0, 1, 2, ... in the order read; the topic's frame_seq
+  double stamp_s = 0;  // acquisition: seconds since the epoch (topic), or from the first
+                       // frame (files: index / frame rate; a camera: as frames arrive)
   std::string name;    // the file name for a folder, else empty
-  cv::Mat image;       // CV_8UC1 or CV_16UC1
+  cv::Mat image;       // CV_8UC1 or CV_16UC1; empty when `problem` says why
+  // A frame that arrived but cannot be used (a live source does not end on a bad frame): what
+  // was wrong with it. Empty for a good frame.
+  std::string problem;
 };
 
 class FrameSource {

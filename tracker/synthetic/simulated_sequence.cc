@@ -47,6 +47,8 @@ SimulatedEpisode SimulateEpisode(const gw::config::SimConfig& sim_config,
     episode.shapes_mm.push_back(out.shape_mm);
     episode.truth_mm.push_back(out.tracking_image_mm);
     episode.tip_px.push_back(sim.carm().ToPixel(out.tip_mm));
+    episode.tip_world_mm.push_back(out.tip_mm);
+    episode.tip_branch.push_back(out.tip_branch);
   }
   return episode;
 }

@@ -29,6 +29,8 @@ struct SimulatedEpisode {
   std::vector<std::vector<Eigen::Vector3d>> shapes_mm;  // the whole wire per step (world)
   std::vector<std::vector<Eigen::Vector2d>> truth_mm;   // tracking_image_mm per step
   std::vector<Eigen::Vector2d> tip_px;                  // the tip's pixel per step
+  std::vector<Eigen::Vector3d> tip_world_mm;            // the tip per step (world)
+  std::vector<int> tip_branch;                          // the branch holding it per step
   double wire_radius_mm = 0;
 };
 

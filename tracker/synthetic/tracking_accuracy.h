@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "sim_core/anatomy/vessel_tree.h"
+
 namespace gw::tracker {
 
 struct AccuracySummary {
@@ -39,6 +41,34 @@ class TrackingAccuracy {
   int frames_ = 0, visible_ = 0, valid_visible_ = 0, called_valid_ = 0, false_tips_ = 0;
   std::vector<double> tip_errors_mm_, point_errors_mm_;
 };
+
+// How well the back-projection (tracker/registration/) places the tip in 3-D, over the frames
+// whose tip the tracker called valid: the distance of the back-projected tip to the true one
+// (world mm), and whether the branch it names holds the true tip (is the simulator's tip branch,
+// or its lumen contains the true tip: at an ostium, where the lumens overlap, both hold it).
+struct BackProjectionSummary {
+  int attempts = 0;            // frames with a valid tip
+  double fitted_fraction = 0;  // ... that got a back-projection
+  double tip_error_mean_mm = 0, tip_error_p95_mm = 0;
+  double branch_agreement = 0;  // fitted frames naming a branch that holds the true tip
+};
+
+class BackProjectionAccuracy {
+ public:
+  void Add(bool fitted, const Eigen::Vector3d& fitted_tip_mm, const Eigen::Vector3d& true_tip_mm,
+           bool branch_holds_true_tip);
+  void Merge(const BackProjectionAccuracy& other);
+  BackProjectionSummary Summary() const;
+
+ private:
+  int attempts_ = 0, same_branch_ = 0;
+  std::vector<double> tip_errors_mm_;
+};
+
+// The branch holds the simulator's tip: it is the simulator's tip branch, or its lumen contains
+// the tip.
+bool BranchHoldsTip(const gw::sim::VesselTree& vessel, int branch, int true_branch,
+                    const Eigen::Vector3d& tip_mm);
 
 // Distance from a point to a polyline.
 double DistanceToPolyline(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& polyline);

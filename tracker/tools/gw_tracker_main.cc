@@ -1,5 +1,10 @@
 // gw-tracker: the fluoroscopy tracker.
 //
+//   gw-tracker run [--config F] [--domain N] [--transport P] [--frames DIR|VIDEO | --camera N]
+//                  [--vessel V] [--max-frames N]
+//       the process (tracker/node/tracker_node.h): FluoroFrame from the domain (or the given
+//       recording, replayed at source.frame_rate_hz, or a camera) to one TrackingPoints per
+//       frame, back-projected onto the vessel when one is configured. SIGINT / SIGTERM stop it.
 //   gw-tracker track --frames DIR|VIDEO [--config F] --out OUT
 //       tracks every frame of a recording: OUT/tracking.csv (tracker/io/tracking_csv.h) and
 //       OUT/overlay.avi (each frame with the tracked wire, its points and the tip; red with the
@@ -8,8 +13,9 @@
 //       the vessel tree projected by the config's C-arm (imaging) over a frame, and the
 //       configured insertion point, to check the registration by eye
 //
-// Exit codes: 0 done, 1 a file could not be written, 2 a bad flag, config or input (an
-// unreadable or empty frame folder, a frame the tracker refuses, named with the reason).
+// Exit codes: 0 done, 1 a file could not be written or DDS failed, 2 a bad flag, config or input
+// (an unreadable or empty frame folder, a frame the offline tracker refuses, named with the
+// reason; the process never stops on a bad frame).
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -22,6 +28,7 @@
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/process_config.h"
 #include "deploy/runtime/run_main.h"
+#include "deploy/runtime/shutdown_signal.h"
 #include "idl/config/config_loader.h"
 #include "sim_core/anatomy/vessel_file.h"
 #include "sim_core/imaging/carm.h"
@@ -32,6 +39,7 @@
 #include "tracker/io/frame_source.h"
 #include "tracker/io/overlay.h"
 #include "tracker/io/tracking_csv.h"
+#include "tracker/node/tracker_node.h"
 
 namespace {
 
@@ -43,6 +51,44 @@ gw::config::TrackerConfig LoadConfig(const gw::deploy::CommandLine& cli) {
     gw::tracker::CheckTrackerConfig(config, checker);
   });
   return config;
+}
+
+int Run(const gw::deploy::CommandLine& cli) {
+  gw::tracker::TrackerNodeOptions options;
+  gw::config::TrackerConfig& config = options.config;
+  const auto checks = [&](gw::config::ConfigChecker& checker) {
+    gw::tracker::CheckTrackerConfig(config, checker);
+  };
+  if (cli.IsSet("frames") && cli.IsSet("camera"))
+    throw gw::deploy::UsageError("--frames and --camera exclude each other");
+  const auto apply_flags = [&] {
+    using Source = gw::config::FrameSourceConfig;
+    if (cli.IsSet("frames")) {
+      const std::string path = cli.Get("frames");
+      std::error_code error;
+      config.mutable_source()->set_kind(
+          std::filesystem::is_directory(path, error) ? Source::IMAGE_FOLDER : Source::VIDEO_FILE);
+      config.mutable_source()->set_path(path);
+    }
+    if (cli.IsSet("camera")) {
+      config.mutable_source()->set_kind(Source::CAMERA);
+      config.mutable_source()->set_camera_index(static_cast<int32_t>(cli.GetInt("camera", 0, 255)));
+    }
+    if (cli.IsSet("vessel")) config.set_vessel(cli.Get("vessel"));
+  };
+  if (gw::deploy::LoadProcessConfig(cli, "tracker", &config, checks, apply_flags) ==
+      gw::deploy::ConfigAction::kPrinted) {
+    return 0;
+  }
+  if (cli.IsSet("max-frames"))
+    options.max_frames = static_cast<uint64_t>(cli.GetInt("max-frames", 1, INT64_MAX));
+  options.stop_requested = [] { return gw::deploy::ShutdownSignal::Requested(); };
+  try {
+    gw::tracker::RunTrackerNode(options);
+  } catch (const gw::tracker::FrameSourceError& e) {
+    throw InputError(e.what());
+  }
+  return 0;
 }
 
 int Track(const gw::deploy::CommandLine& cli) {
@@ -168,6 +214,13 @@ int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-tracker", "Tracks the guidewire in fluoroscopy frames.");
   cli.AddFlag("config", "FILE", "tracker config", gw::deploy::DefaultConfigPath("tracker"));
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
+  gw::deploy::CommandLine& run = cli.AddSubcommand(
+      "run", "The tracker process: frames in, TrackingPoints out on the DDS domain.");
+  gw::deploy::AddDomainFlags(run);
+  run.AddFlag("frames", "DIR|VIDEO", "track a recording instead of the FluoroFrame topic");
+  run.AddFlag("camera", "N", "track camera N instead of the FluoroFrame topic");
+  run.AddFlag("vessel", "NAME|FILE", "back-project onto this vessel (overrides vessel)");
+  run.AddFlag("max-frames", "N", "stop after N frames");
   gw::deploy::CommandLine& track =
       cli.AddSubcommand("track", "Tracks a recording: OUT/tracking.csv and OUT/overlay.avi.");
   track.AddFlag("frames", "DIR|VIDEO", "a folder of images (name order) or a video file");
@@ -179,6 +232,10 @@ int main(int argc, char** argv) {
   overlay.AddFlag("out", "PNG", "the picture to write");
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-tracker", -1, cli.Get("log-level"));
+    if (cli.subcommand() == "run") {
+      gw::deploy::ShutdownSignal::Install();
+      return Run(run);
+    }
     if (cli.subcommand() == "track") return Track(track);
     return Overlay(overlay);
   });
