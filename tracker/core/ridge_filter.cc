@@ -45,18 +45,18 @@ void RidgeFilter::Apply(const cv::Mat& attenuation, cv::Mat* strength) {
   strength->create(attenuation.size(), CV_32F);
   strength->setTo(0);
   const float inv_two_beta2 = static_cast<float>(1.0 / (2 * beta_ * beta_));
+  cv::Mat& dxx = dxx_.View(attenuation.size(), CV_32F);
+  cv::Mat& dyy = dyy_.View(attenuation.size(), CV_32F);
+  cv::Mat& dxy = dxy_.View(attenuation.size(), CV_32F);
   for (const Scale& s : scales_) {
-    cv::sepFilter2D(attenuation, dxx_, CV_32F, s.g2, s.g0, cv::Point(-1, -1), 0,
-                    cv::BORDER_REFLECT);
-    cv::sepFilter2D(attenuation, dyy_, CV_32F, s.g0, s.g2, cv::Point(-1, -1), 0,
-                    cv::BORDER_REFLECT);
-    cv::sepFilter2D(attenuation, dxy_, CV_32F, s.g1, s.g1, cv::Point(-1, -1), 0,
-                    cv::BORDER_REFLECT);
+    cv::sepFilter2D(attenuation, dxx, CV_32F, s.g2, s.g0, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+    cv::sepFilter2D(attenuation, dyy, CV_32F, s.g0, s.g2, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+    cv::sepFilter2D(attenuation, dxy, CV_32F, s.g1, s.g1, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
     const float norm = static_cast<float>(s.sigma_px * s.sigma_px);
     for (int v = 0; v < attenuation.rows; ++v) {
-      const float* xx = dxx_.ptr<float>(v);
-      const float* yy = dyy_.ptr<float>(v);
-      const float* xy = dxy_.ptr<float>(v);
+      const float* xx = dxx.ptr<float>(v);
+      const float* yy = dyy.ptr<float>(v);
+      const float* xy = dxy.ptr<float>(v);
       float* out = strength->ptr<float>(v);
       for (int u = 0; u < attenuation.cols; ++u) {
         const float half_trace = 0.5f * (xx[u] + yy[u]);
@@ -67,7 +67,9 @@ void RidgeFilter::Apply(const cv::Mat& attenuation, cv::Mat* strength) {
         const bool a_larger = std::abs(a) > std::abs(b);
         const float lambda2 = a_larger ? a : b;
         const float lambda1 = a_larger ? b : a;
-        if (lambda2 >= 0) continue;
+        // The blob term only lowers the curvature: where the curvature alone cannot beat what
+        // another scale gave, the exponential is not needed.
+        if (lambda2 >= 0 || norm * -lambda2 <= out[u]) continue;
         const float ratio = lambda1 / lambda2;
         const float value = norm * -lambda2 * std::exp(-ratio * ratio * inv_two_beta2);
         out[u] = std::max(out[u], value);

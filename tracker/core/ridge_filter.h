@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "idl/config/tracker.pb.h"
+#include "tracker/core/scratch_image.h"
 
 namespace gw::tracker {
 
@@ -39,7 +40,7 @@ class RidgeFilter {
   };
   std::vector<Scale> scales_;
   double beta_;
-  cv::Mat dxx_, dyy_, dxy_;  // scratch
+  ScratchImage dxx_, dyy_, dxy_;
 };
 
 // A = -log(max(I, floor) / full_scale) for an 8- or 16-bit frame, CV_32F.

@@ -175,50 +175,66 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
                            const std::optional<Eigen::Vector2d>& prediction) {
   const auto& ridge = config_.ridge();
   const Eigen::Vector2d offset(window.x, window.y);
-  ToAttenuation(frame(window), &attenuation_);
-  ridge_.Apply(attenuation_, &strength_);
+  cv::Mat& attenuation = attenuation_.View(window.size(), CV_32F);
+  cv::Mat& strength = strength_.View(window.size(), CV_32F);
+  cv::Mat& low = low_.View(window.size(), CV_8UC1);
+  cv::Mat& high = high_.View(window.size(), CV_8UC1);
+  cv::Mat& labels = labels_.View(window.size(), CV_32S);
+  cv::Mat& mask = mask_.View(window.size(), CV_8UC1);
+  ToAttenuation(frame(window), &attenuation);
+  ridge_.Apply(attenuation, &strength);
 
   // Hysteresis, then the component that passes the insertion point.
-  cv::compare(strength_, ridge.low_threshold(), low_, cv::CMP_GT);
-  cv::compare(strength_, ridge.high_threshold(), high_, cv::CMP_GT);
-  const int labels = cv::connectedComponents(low_, labels_, 8, CV_32S);
-  std::vector<uint8_t> seeded(static_cast<size_t>(labels), 0), at_insertion(seeded);
-  for (int v = 0; v < high_.rows; ++v) {
-    const uint8_t* h = high_.ptr<uint8_t>(v);
-    const int* l = labels_.ptr<int>(v);
-    for (int u = 0; u < high_.cols; ++u)
+  cv::compare(strength, ridge.low_threshold(), low, cv::CMP_GT);
+  cv::compare(strength, ridge.high_threshold(), high, cv::CMP_GT);
+  const int label_count =
+      cv::connectedComponentsWithStats(low, labels, stats_, centroids_, 8, CV_32S);
+  std::vector<uint8_t> seeded(static_cast<size_t>(label_count), 0), at_insertion(seeded);
+  for (int v = 0; v < high.rows; ++v) {
+    const uint8_t* h = high.ptr<uint8_t>(v);
+    const int* l = labels.ptr<int>(v);
+    for (int u = 0; u < high.cols; ++u)
       if (h[u]) seeded[static_cast<size_t>(l[u])] = 1;
   }
   const Eigen::Vector2d insertion = plane_.insertion_px() - offset;
   const double radius = config_.insertion_search_radius_px();
   for (int v = std::max(0, static_cast<int>(insertion.y() - radius));
-       v < std::min(labels_.rows, static_cast<int>(insertion.y() + radius) + 1); ++v) {
-    const int* l = labels_.ptr<int>(v);
+       v < std::min(labels.rows, static_cast<int>(insertion.y() + radius) + 1); ++v) {
+    const int* l = labels.ptr<int>(v);
     for (int u = std::max(0, static_cast<int>(insertion.x() - radius));
-         u < std::min(labels_.cols, static_cast<int>(insertion.x() + radius) + 1); ++u) {
+         u < std::min(labels.cols, static_cast<int>(insertion.x() + radius) + 1); ++u) {
       const double du = u + 0.5 - insertion.x(), dv = v + 0.5 - insertion.y();
       if (l[u] > 0 && du * du + dv * dv <= radius * radius)
         at_insertion[static_cast<size_t>(l[u])] = 1;
     }
   }
-  bool any = false;
-  for (int k = 1; k < labels; ++k) {
+  // The wire's components and their bounding box.
+  cv::Rect box;
+  for (int k = 1; k < label_count; ++k) {
     at_insertion[static_cast<size_t>(k)] &= seeded[static_cast<size_t>(k)];
-    any |= at_insertion[static_cast<size_t>(k)] != 0;
+    if (!at_insertion[static_cast<size_t>(k)]) continue;
+    const cv::Rect component(
+        stats_.at<int>(k, cv::CC_STAT_LEFT), stats_.at<int>(k, cv::CC_STAT_TOP),
+        stats_.at<int>(k, cv::CC_STAT_WIDTH), stats_.at<int>(k, cv::CC_STAT_HEIGHT));
+    box = box.empty() ? component : (box | component);
   }
-  if (!any) {
+  if (box.empty()) {
     Fail("no ridge at the insertion point: no wire in view");
     return false;
   }
-  mask_.create(labels_.size(), CV_8UC1);
-  for (int v = 0; v < labels_.rows; ++v) {
-    const int* l = labels_.ptr<int>(v);
-    uint8_t* m = mask_.ptr<uint8_t>(v);
-    for (int u = 0; u < labels_.cols; ++u) m[u] = at_insertion[static_cast<size_t>(l[u])] ? 255 : 0;
+  for (int v = 0; v < labels.rows; ++v) {
+    const int* l = labels.ptr<int>(v);
+    uint8_t* m = mask.ptr<uint8_t>(v);
+    for (int u = 0; u < labels.cols; ++u) m[u] = at_insertion[static_cast<size_t>(l[u])] ? 255 : 0;
   }
-  cv::ximgproc::thinning(mask_, skeleton_, cv::ximgproc::THINNING_ZHANGSUEN);
+  // Thinning and the skeleton graph cost per pixel: only the wire's box (and a pixel of
+  // background around it, so that its border does not touch the wire) is thinned and walked.
+  const cv::Rect thin_box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) &
+                            cv::Rect(cv::Point(0, 0), mask.size());
+  cv::ximgproc::thinning(mask(thin_box), skeleton_, cv::ximgproc::THINNING_ZHANGSUEN);
+  const Eigen::Vector2d box_origin(thin_box.x, thin_box.y);  // in the window
 
-  const SkeletonGraph graph(skeleton_, insertion, radius, 4 * wire_radius_px_);
+  const SkeletonGraph graph(skeleton_, insertion - box_origin, radius, 4 * wire_radius_px_);
   if (!graph.has_start()) {
     Fail("no wire skeleton near the insertion point");
     return false;
@@ -235,7 +251,8 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
   const SkeletonEnd* tip_end = &graph.ends().front();
   if (prediction) {
     for (const SkeletonEnd& end : graph.ends()) {
-      const Eigen::Vector2d px(end.pixel.x + 0.5 + offset.x(), end.pixel.y + 0.5 + offset.y());
+      const Eigen::Vector2d px =
+          Eigen::Vector2d(end.pixel.x + 0.5, end.pixel.y + 0.5) + box_origin + offset;
       if ((plane_.ToPlaneMm(px) - *prediction).norm() <= tip_filter_.gate_mm()) {
         tip_end = &end;
         break;
@@ -247,9 +264,12 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
   const std::vector<cv::Point> path = graph.PathTo(tip_end->pixel);
   std::vector<Eigen::Vector2d> samples;
   double since_last = 0;
+  Eigen::Vector2d previous = Eigen::Vector2d::Zero();
   for (size_t k = 0; k < path.size(); ++k) {
-    const Eigen::Vector2d p(path[k].x + 0.5, path[k].y + 0.5);  // window coordinates
-    if (k > 0) since_last += (p - Eigen::Vector2d(path[k - 1].x + 0.5, path[k - 1].y + 0.5)).norm();
+    const Eigen::Vector2d p =  // window coordinates
+        Eigen::Vector2d(path[k].x + 0.5, path[k].y + 0.5) + box_origin;
+    if (k > 0) since_last += (p - previous).norm();
+    previous = p;
     if (k == 0 || k + 1 == path.size() || since_last >= 2.0) {
       samples.push_back(p);
       since_last = 0;
@@ -267,8 +287,8 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
     const Eigen::Vector2d t = tangent_at(i);
     const Eigen::Vector2d normal(-t.y(), t.x());
     const Eigen::Vector2d& p = samples[static_cast<size_t>(i)];
-    const double fm = Sample(strength_, p - normal), f0 = Sample(strength_, p),
-                 fp = Sample(strength_, p + normal);
+    const double fm = Sample(strength, p - normal), f0 = Sample(strength, p),
+                 fp = Sample(strength, p + normal);
     const double curvature = fm - 2 * f0 + fp;
     if (curvature < 0)
       refined[static_cast<size_t>(i)] +=
@@ -299,8 +319,8 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
       const cv::Rect patch =
           cv::Rect(static_cast<int>(std::floor(tip.x())) - reach,
                    static_cast<int>(std::floor(tip.y())) - reach, 2 * reach + 1, 2 * reach + 1) &
-          cv::Rect(0, 0, attenuation_.cols, attenuation_.rows);
-      cv::GaussianBlur(attenuation_(patch), smooth_, cv::Size(0, 0), 1.0);
+          cv::Rect(0, 0, attenuation.cols, attenuation.rows);
+      cv::GaussianBlur(attenuation(patch), smooth_, cv::Size(0, 0), 1.0);
       const Eigen::Vector2d patch_origin(patch.x, patch.y);
       auto profile = [&](double s) { return Sample(smooth_, tip + s * t - patch_origin); };
       std::vector<double> wire_level, background;
@@ -328,7 +348,7 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
   std::vector<double> near_tip;
   double walked = 0;
   for (int i = n - 1; i >= 0 && walked <= 2.0 * plane_.px_per_mm(); --i) {
-    near_tip.push_back(Sample(strength_, refined[static_cast<size_t>(i)]));
+    near_tip.push_back(Sample(strength, refined[static_cast<size_t>(i)]));
     if (i > 0)
       walked += (smooth[static_cast<size_t>(i)] - smooth[static_cast<size_t>(i - 1)]).norm();
   }

@@ -3,11 +3,12 @@
 //   frame -> attenuation A = -log I -> ridge strength (ridge_filter.h), in a window around the
 //   last track -> hysteresis (seeds above high_threshold grown through low_threshold) -> the
 //   connected ridge that passes the insertion point -> thinning (Zhang-Suen,
-//   cv::ximgproc::thinning) -> skeleton graph from the insertion (skeleton_graph.h) -> the tip:
-//   the farthest end within the gate of the Kalman prediction (or, without a track, the
-//   farthest end) -> centreline refined to sub-pixel across the ridge, smoothed, tip refined along
-//   the wire (where the profile falls to half way between the wire and the local background, one
-//   wire radius back: the rounded end's centre) -> resampled every point_spacing_mm from the tip.
+//   cv::ximgproc::thinning, over that ridge's bounding box only) -> skeleton graph from the
+//   insertion (skeleton_graph.h) -> the tip: the farthest end within the gate of the Kalman
+//   prediction (or, without a track, the farthest end) -> centreline refined to sub-pixel across
+//   the ridge, smoothed, tip refined along the wire (where the profile falls to half way between
+//   the wire and the local background, one wire radius back: the rounded end's centre) -> resampled
+//   every point_spacing_mm from the tip.
 //
 // Why these: the literature on guidewire tracking in fluoroscopy (Baert et al. 2003, Heibel
 // et al. 2010, Vandini et al. 2017) builds on Hessian ridge measures at the wire's scale, with
@@ -31,6 +32,7 @@
 #include "idl/config/tracker.pb.h"
 #include "tracker/core/image_plane.h"
 #include "tracker/core/ridge_filter.h"
+#include "tracker/core/scratch_image.h"
 #include "tracker/core/tip_filter.h"
 
 namespace gw::tracker {
@@ -79,8 +81,9 @@ class WireTracker {
   double wire_radius_px_;
   double search_margin_px_ = 0;
   TrackResult result_;  // also the previous frame's, which the next search window follows
-  // Scratch, reused frame to frame.
-  cv::Mat attenuation_, smooth_, strength_, low_, high_, labels_, mask_, skeleton_;
+  // Scratch, reused frame to frame: views of the search window's size (scratch_image.h).
+  ScratchImage attenuation_, strength_, low_, high_, labels_, mask_;
+  cv::Mat stats_, centroids_, skeleton_, smooth_;  // skeleton_: of the wire's box only
 };
 
 }  // namespace gw::tracker
