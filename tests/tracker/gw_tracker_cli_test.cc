@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 
 #include "tests/support/child_process.h"
@@ -78,6 +79,38 @@ TEST(GwTrackerCli, BadRecordingsExitWithCodeTwoAndSayWhy) {
     EXPECT_EQ(run.WaitExit(60s), 2) << frames << "\n" << run.Output();
     EXPECT_NE(run.Output().find(message), std::string::npos) << run.Output();
   }
+}
+
+TEST(GwTrackerCli, ATruncatedVideoKeepsWhatWasTrackedAndExitsWithCodeTwo) {
+  const std::string dir = t::MakeTempDir("gw_tracker_cli_truncated");
+  WriteFrames(dir + "/frames", 12);
+  {
+    cv::VideoWriter video(dir + "/whole.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 7.5,
+                          cv::Size(512, 512), false);
+    ASSERT_TRUE(video.isOpened());
+    for (int k = 0; k < 12; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame_%03d.png", k);
+      video.write(cv::imread(dir + "/frames" + name, cv::IMREAD_GRAYSCALE));
+    }
+  }
+  // Cut the file at 60 %: the header still announces 12 frames.
+  const auto size = std::filesystem::file_size(dir + "/whole.avi");
+  std::filesystem::copy_file(dir + "/whole.avi", dir + "/cut.avi");
+  std::filesystem::resize_file(dir + "/cut.avi", size * 6 / 10);
+  t::ChildProcess run({GwTracker(), "track", "--frames", dir + "/cut.avi", "--out", dir + "/out"},
+                      dir + "/run.log");
+  EXPECT_EQ(run.WaitExit(60s), 2) << run.Output();
+  EXPECT_NE(run.Output().find("of the 12 frames its header announces (truncated or damaged)"),
+            std::string::npos)
+      << run.Output();
+  // The frames before the cut were tracked and written.
+  std::ifstream csv(dir + "/out/tracking.csv");
+  std::string row;
+  int rows = -1;  // the header
+  while (std::getline(csv, row)) ++rows;
+  EXPECT_GE(rows, 3);
+  EXPECT_LT(rows, 12);
 }
 
 }  // namespace

@@ -71,12 +71,24 @@ class ImageFolderSource : public FrameSource {
 
 class CaptureSource : public FrameSource {
  public:
-  CaptureSource(cv::VideoCapture capture, std::string what, double frame_rate_hz)
-      : capture_(std::move(capture)), what_(std::move(what)), frame_rate_hz_(frame_rate_hz) {}
+  // expected_frames: what the file's header announces (0: unknown, or a camera).
+  CaptureSource(cv::VideoCapture capture, std::string what, double frame_rate_hz,
+                int64_t expected_frames)
+      : capture_(std::move(capture)),
+        what_(std::move(what)),
+        frame_rate_hz_(frame_rate_hz),
+        expected_frames_(expected_frames) {}
 
   std::optional<SourceFrame> Next() override {
     cv::Mat image;
-    if (!capture_.read(image) || image.empty()) return std::nullopt;
+    if (!capture_.read(image) || image.empty()) {
+      if (expected_frames_ > 0 && static_cast<int64_t>(next_) < expected_frames_) {
+        throw FrameSourceError(what_ + ": the video ends after " + std::to_string(next_) +
+                               " of the " + std::to_string(expected_frames_) +
+                               " frames its header announces (truncated or damaged)");
+      }
+      return std::nullopt;
+    }
     if (image.depth() != CV_8U && image.depth() != CV_16U)
       throw FrameSourceError(what_ + ": frame " + std::to_string(next_) +
                              " is neither 8 nor 16 bit");
@@ -95,6 +107,7 @@ class CaptureSource : public FrameSource {
   cv::VideoCapture capture_;
   std::string what_;
   double frame_rate_hz_;
+  int64_t expected_frames_;
   uint64_t next_ = 0;
   std::chrono::steady_clock::time_point first_;
 };
@@ -111,15 +124,16 @@ std::unique_ptr<FrameSource> OpenVideoFile(const std::string& path, double frame
     throw FrameSourceError(path + ": no such video file");
   cv::VideoCapture capture(path);
   if (!capture.isOpened()) throw FrameSourceError(path + ": cannot be opened as a video");
-  return std::make_unique<CaptureSource>(std::move(capture), path, frame_rate_hz);
+  const auto expected = static_cast<int64_t>(capture.get(cv::CAP_PROP_FRAME_COUNT));
+  return std::make_unique<CaptureSource>(std::move(capture), path, frame_rate_hz, expected);
 }
 
 std::unique_ptr<FrameSource> OpenCamera(int index) {
   cv::VideoCapture capture(index);
   if (!capture.isOpened())
     throw FrameSourceError("camera " + std::to_string(index) + ": cannot be opened");
-  return std::make_unique<CaptureSource>(std::move(capture), "camera " + std::to_string(index),
-                                         0.0);
+  return std::make_unique<CaptureSource>(std::move(capture), "camera " + std::to_string(index), 0.0,
+                                         0);
 }
 
 std::unique_ptr<FrameSource> OpenFramesPath(const std::string& path, double frame_rate_hz) {

@@ -3,8 +3,9 @@
 // (tracker/node/), which is the only part that knows DDS.
 //
 // Frames come out as one channel (colour is converted to grey), 8 or 16 bits as stored, with a
-// running index and a time stamp. A file that cannot be read is a FrameSourceError naming it;
-// a truncated video ends where its readable frames end, with a warning in `problems()`.
+// running index and a time stamp. A file that cannot be read is a FrameSourceError naming it,
+// and so is a video that ends before the frame count its header announces (truncated), after
+// its readable frames were delivered.
 #pragma once
 
 #include <cstdint>

@@ -146,10 +146,11 @@ TrackerNodeSummary RunTrackerNode(const TrackerNodeOptions& options) {
     std::optional<SourceFrame> frame;
     try {
       frame = source->Next();
-    } catch (const FrameSourceError& e) {
+    } catch (const FrameSourceError&) {
       // A recording that turns unreadable part way: what was read has been published.
-      spdlog::error("{}", e.what());
-      break;
+      spdlog::info("stopped after {} frames: tip valid in {}, {} refused", summary.frames,
+                   summary.tip_valid, summary.refused);
+      throw;
     }
     if (!frame) break;
     if (replayed) {  // a recording plays at its frame rate, as the imaging would deliver it

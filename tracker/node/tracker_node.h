@@ -33,7 +33,8 @@ struct TrackerNodeSummary {
 };
 
 // Throws gw::dds::DdsError (participant), FrameSourceError (a file source that cannot be
-// opened), or what FrameTracker's constructor throws (an unloadable vessel).
+// opened, or a recording that turns out truncated: after its readable frames were published),
+// or what FrameTracker's constructor throws (an unloadable vessel).
 TrackerNodeSummary RunTrackerNode(const TrackerNodeOptions& options);
 
 }  // namespace gw::tracker

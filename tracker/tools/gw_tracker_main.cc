@@ -118,7 +118,11 @@ int Track(const gw::deploy::CommandLine& cli) {
     try {
       frame = source->Next();
     } catch (const gw::tracker::FrameSourceError& e) {
-      throw InputError(e.what());
+      // What was tracked before the damage stays written.
+      csv.Close();
+      video.release();
+      throw InputError(std::string(e.what()) + "; the " + std::to_string(frames) +
+                       " frames before it are in " + out.string());
     }
     if (!frame) break;
     const std::string which =
