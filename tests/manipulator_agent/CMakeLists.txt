@@ -1,0 +1,3 @@
+gwnav_test(frame_codec_test unit SOURCES frame_codec_test.cc LIBS manipulator_protocol)
+gwnav_test(safety_supervisor_test unit SOURCES safety_supervisor_test.cc
+           LIBS manipulator_safety manipulator_agent runtime)
