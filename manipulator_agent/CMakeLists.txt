@@ -2,6 +2,10 @@
 #   manipulator_agent     the config rules (for gw-config)
 #   manipulator_protocol  the device protocol (docs/device_protocol.md): CRC-16, frames, messages
 #   manipulator_safety    the host safety layer: every command and report passes through it
+#   manipulator_device    the device side: motion models and the firmware logic (emulator, twin)
+#   manipulator_backend   the host's device link: serial port, in-process device, protocol client
+#   manipulator_node      the gw-manipulator process on the DDS domain
+#   gw-manipulator, gw-device-emu   the executables
 add_library(manipulator_agent STATIC manipulator_agent_config.cc)
 target_include_directories(manipulator_agent PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(manipulator_agent PUBLIC idl_config)
@@ -18,3 +22,32 @@ add_library(manipulator_safety STATIC safety/safety_supervisor.cc)
 target_include_directories(manipulator_safety PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(manipulator_safety PUBLIC idl_config spdlog::spdlog)
 target_compile_options(manipulator_safety PRIVATE ${GWNAV_WARNINGS})
+
+add_library(manipulator_device STATIC
+  device/device_firmware.cc
+  device/motion_model.cc)
+target_include_directories(manipulator_device PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(manipulator_device PUBLIC manipulator_protocol)
+target_compile_options(manipulator_device PRIVATE ${GWNAV_WARNINGS})
+
+add_library(manipulator_backend STATIC
+  backend/device_client.cc
+  backend/serial_port.cc
+  backend/simulated_link.cc)
+target_include_directories(manipulator_backend PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(manipulator_backend PUBLIC manipulator_device manipulator_safety
+                      manipulator_protocol spdlog::spdlog)
+target_compile_options(manipulator_backend PRIVATE ${GWNAV_WARNINGS})
+
+add_library(manipulator_node STATIC node/manipulator_node.cc)
+target_include_directories(manipulator_node PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(manipulator_node PUBLIC manipulator_backend idl runtime)
+target_compile_options(manipulator_node PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(gw-manipulator tools/gw_manipulator_main.cc)
+target_link_libraries(gw-manipulator PRIVATE manipulator_node manipulator_agent runtime)
+target_compile_options(gw-manipulator PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(gw-device-emu tools/gw_device_emu_main.cc)
+target_link_libraries(gw-device-emu PRIVATE manipulator_device runtime util)
+target_compile_options(gw-device-emu PRIVATE ${GWNAV_WARNINGS})

@@ -325,8 +325,8 @@
     <!-- ===== ManipulatorCommand: testbench actor -> manipulator. Reliable, newest only,
          deadline 2 control periods, lifespan 100 ms. Exclusive ownership: the manipulator
          obeys the strongest live writer, so a safety or teleop writer (strength 100) outranks
-         the policy (strength 10) the moment it writes, and the policy regains control only
-         when that writer goes away. ===== -->
+         the policy (strength 10) the moment it writes; the manipulator's safety layer then
+         takes the policy's commands again only after the operator's COMMAND_RELEASE. ===== -->
     <data_writer profile_name="manipulator_command_policy_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>

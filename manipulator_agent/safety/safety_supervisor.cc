@@ -13,6 +13,8 @@ namespace {
 // Below these the device counts as standing still (an e-stop may be reset).
 constexpr double kStillTranslationMmS = 0.05;
 constexpr double kStillRotationRadS = 0.01;
+// How long the device may take to clear its own e-stop latch after an operator's reset.
+constexpr double kDeviceResetTimeoutS = 0.5;
 // The share of the acceleration limit the travel rule's braking curve assumes.
 constexpr double kBrakingShare = 0.8;
 // The protocol's watchdog bit is the device's own stop, not a fault of the host's.
@@ -51,6 +53,9 @@ SafetyLimits SafetyLimitsFromConfig(const gw::config::ManipulatorAgentConfig& co
   l.max_travel_mm = m.max_travel_mm();
   l.watchdog_timeout_s = config.watchdog_timeout_s();
   l.stop_on_tracking_loss = config.stop_on_tracking_loss();
+  l.tracking_timeout_s = config.tracking_timeout_s();
+  l.link_timeout_s = config.link_timeout_s();
+  l.max_base_force_n = config.max_base_force_n();
   return l;
 }
 
@@ -144,6 +149,9 @@ bool SafetySupervisor::OnCommand(const Command& command, double now_s) {
       }
       spdlog::warn("e-stop reset by the operator");
       estop_latched_ = false;
+      reset_to_send_ = true;
+      awaiting_device_reset_ = true;
+      reset_sent_s_ = now_s;
       break;
     case CommandKind::kRelease:
       // (A policy's RELEASE never gets here while an operator has control: the ownership rule
@@ -218,7 +226,16 @@ void SafetySupervisor::OnDeviceReport(const DeviceReport& report, double now_s) 
   device_ = report;
   last_report_s_ = now_s;
   link_up_ = true;
-  if (report.estop_latched && !estop_latched_) RequestEstop("the device reports its e-stop", now_s);
+  if (awaiting_device_reset_) {
+    if (!report.estop_latched) {
+      awaiting_device_reset_ = false;
+    } else if (now_s - reset_sent_s_ > kDeviceResetTimeoutS) {
+      awaiting_device_reset_ = false;
+      RequestEstop("the device did not clear its e-stop after the reset", now_s);
+    }
+  } else if (report.estop_latched && !estop_latched_) {
+    RequestEstop("the device reports its e-stop", now_s);
+  }
   if ((report.faults & ~kDeviceWatchdogBit) != 0) {
     char bits[16];
     std::snprintf(bits, sizeof bits, "0x%04x", report.faults);
@@ -273,6 +290,12 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
   };
   // 1, 2: latched states; the device brakes by itself (e-stop at once, STOP at its limit).
   if (estop_latched_) return stopped(SafetyMode::kEstop, DeviceAction::kEstop, "e-stop latched");
+  if (reset_to_send_) {
+    reset_to_send_ = false;
+    return stopped(SafetyMode::kIdle, DeviceAction::kResetEstop, "e-stop reset");
+  }
+  if (awaiting_device_reset_)
+    return stopped(SafetyMode::kIdle, DeviceAction::kStop, "waiting for the device's e-stop reset");
   if (!fault_.empty()) return stopped(SafetyMode::kFault, DeviceAction::kStop, fault_);
   // 3. Homing.
   if (home_to_send_) {

@@ -91,7 +91,7 @@ enum class SafetyMode { kIdle, kHoming, kMoving, kWatchdogStop, kEstop, kFault }
 std::string SafetyModeName(SafetyMode mode);
 
 // What the device is to do this tick.
-enum class DeviceAction { kVelocity, kStop, kEstop, kHome };
+enum class DeviceAction { kVelocity, kStop, kEstop, kHome, kResetEstop };
 
 struct SafetyOutput {
   SafetyMode mode = SafetyMode::kIdle;
@@ -161,6 +161,11 @@ class SafetySupervisor {
   // Homing counts once the device was seen homing after HOME was sent, then homed.
   Homing homing_ = Homing::kNeeded;
   bool home_to_send_ = false;
+  // An operator's e-stop reset goes to the device too; until the device reports its latch
+  // clear (or kDeviceResetTimeoutS passed: then it latches again), its latch is not ours.
+  bool reset_to_send_ = false;
+  bool awaiting_device_reset_ = false;
+  double reset_sent_s_ = 0;
   // Latches.
   bool estop_latched_ = false;
   std::string fault_;

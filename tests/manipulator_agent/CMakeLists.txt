@@ -1,3 +1,5 @@
 gwnav_test(frame_codec_test unit SOURCES frame_codec_test.cc LIBS manipulator_protocol)
 gwnav_test(safety_supervisor_test unit SOURCES safety_supervisor_test.cc
            LIBS manipulator_safety manipulator_agent runtime)
+gwnav_test(manipulator_process_test integration SOURCES manipulator_process_test.cc LIBS idl)
+add_dependencies(manipulator_process_test gw-manipulator gw-device-emu)

@@ -61,6 +61,7 @@ class Rig {
     t_ += kTick;
     last_ = safety_.Update(t_);
     if (last_.action == DeviceAction::kHome) homing_ticks_ = 3;
+    if (last_.action == DeviceAction::kResetEstop) device_.estop_latched = false;
     if (homing_ticks_ > 0) {
       device_.homing = --homing_ticks_ > 0;
       if (!device_.homing) {
@@ -347,10 +348,19 @@ TEST(SafetySupervisor, TheEstopLatchesAndOnlyAnOperatorClearsItWhileStopped) {
   // An e-stop command from anyone latches it; so does the device's own e-stop.
   EXPECT_TRUE(rig.Send(CommandKind::kEstop));
   EXPECT_TRUE(rig.safety().estop_latched());
-  rig.Send(CommandKind::kResetEstop, 0, 0, CommandSource::kOperator);
-  rig.device().estop_latched = true;
+  EXPECT_TRUE(rig.Send(CommandKind::kResetEstop, 0, 0, CommandSource::kOperator));
+  EXPECT_EQ(rig.Tick().action, DeviceAction::kResetEstop);  // the device's latch is reset too
+  rig.Tick();
+  EXPECT_FALSE(rig.safety().estop_latched());
+  rig.device().estop_latched = true;  // its own button
   rig.Tick();
   EXPECT_EQ(rig.Tick().mode, SafetyMode::kEstop);
+  // A device that does not clear its latch after a reset latches the host again.
+  rig.device().translation_speed_mm_s = 0;
+  EXPECT_TRUE(rig.Send(CommandKind::kResetEstop, 0, 0, CommandSource::kOperator));
+  rig.safety().Update(rig.now());  // the reset goes out; the device ignores it
+  rig.safety().OnDeviceReport(rig.device(), rig.now() + 0.6);
+  EXPECT_TRUE(rig.safety().estop_latched());
 }
 
 TEST(SafetySupervisor, ForceAboveTheLimitAndDeviceFaultsLatchAFault) {

@@ -1,0 +1,187 @@
+#include "manipulator_agent/node/manipulator_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "idl/dds/participant.h"
+#include "manipulator_agent/backend/device_client.h"
+#include "manipulator_agent/backend/serial_port.h"
+#include "manipulator_agent/backend/simulated_link.h"
+#include "manipulator_agent/safety/safety_supervisor.h"
+
+namespace gw::manipulator {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace tb = gw::tb::v2;
+
+double EpochSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::unique_ptr<ByteLink> OpenLink(const gw::config::ManipulatorAgentConfig& config) {
+  if (config.backend() == gw::config::ManipulatorAgentConfig::SERIAL)
+    return std::make_unique<SerialPort>(config.serial_device(), config.baud_rate());
+  RampMotionSettings motion;
+  FirmwareSettings firmware;
+  firmware.travel_min_mm = config.limits().min_travel_mm();
+  firmware.travel_max_mm = config.limits().max_travel_mm();
+  return std::make_unique<SimulatedLink>(motion, firmware);
+}
+
+Command ToCommand(const tb::ManipulatorCommand& c) {
+  Command command;
+  command.seq = c.seq();
+  command.source = c.source() == "policy" ? CommandSource::kPolicy : CommandSource::kOperator;
+  command.translation_mm_s = c.translation_mm_s();
+  command.rotation_rad_s = c.rotation_rad_s();
+  switch (c.mode()) {
+    case tb::COMMAND_VELOCITY:
+      command.kind = CommandKind::kVelocity;
+      break;
+    case tb::COMMAND_HOME:
+      command.kind = CommandKind::kHome;
+      break;
+    case tb::COMMAND_RESET_ESTOP:
+      command.kind = CommandKind::kResetEstop;
+      break;
+    case tb::COMMAND_ESTOP:
+      command.kind = CommandKind::kEstop;
+      break;
+    case tb::COMMAND_RELEASE:
+      command.kind = CommandKind::kRelease;
+      break;
+    case tb::COMMAND_STOP:
+    default:
+      command.kind = CommandKind::kStop;
+      break;
+  }
+  return command;
+}
+
+tb::ManipulatorMode ToMode(SafetyMode mode) {
+  switch (mode) {
+    case SafetyMode::kIdle:
+      return tb::MANIPULATOR_IDLE;
+    case SafetyMode::kHoming:
+      return tb::MANIPULATOR_HOMING;
+    case SafetyMode::kMoving:
+      return tb::MANIPULATOR_MOVING;
+    case SafetyMode::kWatchdogStop:
+      return tb::MANIPULATOR_WATCHDOG_STOP;
+    case SafetyMode::kEstop:
+      return tb::MANIPULATOR_ESTOP;
+    case SafetyMode::kFault:
+      return tb::MANIPULATOR_FAULT;
+  }
+  return tb::MANIPULATOR_FAULT;
+}
+
+}  // namespace
+
+void RunManipulatorNode(const ManipulatorNodeOptions& options) {
+  const auto& config = options.config;
+  gw::dds::ParticipantOptions po;
+  po.domain_id = static_cast<uint32_t>(config.dds().domain_id());
+  po.profile = config.dds().transport_profile();
+  po.profiles_file = config.dds().profiles_file();
+  po.name = "manipulator";
+  gw::dds::Participant participant(po);
+  auto commands = participant.MakeReader<tb::ManipulatorCommand>();
+  auto tracking = participant.MakeReader<tb::TrackingPoints>();
+  auto state_writer = participant.MakeWriter<tb::ManipulatorState>();
+
+  const auto start = Clock::now();
+  auto now_s = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto now_ms = [&] { return static_cast<int64_t>(now_s() * 1000.0); };
+  const SafetyLimits limits = SafetyLimitsFromConfig(config);
+  SafetySupervisor safety(limits, now_s());
+  const std::unique_ptr<ByteLink> link = OpenLink(config);
+  DeviceClientSettings client_settings;
+  client_settings.device_watchdog_ms =
+      static_cast<uint16_t>(std::lround(config.device_watchdog_s() * 1000));
+  client_settings.keepalive_ms = std::max<int64_t>(1, client_settings.device_watchdog_ms / 5);
+  DeviceClient client(*link, client_settings);
+  client.Start(now_ms());
+  spdlog::info(
+      "manipulator on {}: limits {} mm/s, {} rad/s, {} mm/s^2, travel {}..{} mm, "
+      "watchdog {} s; publishing gw/tb/ManipulatorState every {} s on domain {}",
+      link->Describe(), limits.max_translation_speed_mm_s, limits.max_rotation_speed_rad_s,
+      limits.max_translation_acceleration_mm_s2, limits.min_travel_mm, limits.max_travel_mm,
+      limits.watchdog_timeout_s, config.state_period_s(), participant.domain_id());
+
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(config.control_period_s()));
+  auto next_tick = Clock::now();
+  double next_state_s = 0;
+  int64_t last_report_ms = -1;
+  bool link_reported_lost = false;
+  SafetyOutput out;
+  tb::ManipulatorState state;
+  while (!options.stop_requested()) {
+    // The device first (it may take until the tick is due), then the commands and tracking.
+    const int wait_ms = static_cast<int>(std::max<int64_t>(
+        0,
+        std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - Clock::now()).count()));
+    client.Poll(now_ms(), wait_ms);
+    const double t = now_s();
+    if (client.report() && client.report_ms() != last_report_ms) {
+      last_report_ms = client.report_ms();
+      safety.OnDeviceReport(*client.report(), t);
+    }
+    if (client.link_lost() && !link_reported_lost) {
+      link_reported_lost = true;
+      safety.OnLinkLost(client.lost_reason(), t);
+    }
+    while (auto sample = commands.TakeNext()) {
+      Command command = ToCommand(*sample);
+      if (command.seq == 1) safety.OnWriterChanged(command.source);
+      if (!safety.OnCommand(command, t)) {
+        spdlog::warn("command seq {} from {} refused: {}", sample->seq(), sample->source(),
+                     safety.last_refusal());
+      }
+    }
+    while (auto points = tracking.TakeNext()) safety.OnTracking(points->tip_valid(), t);
+    if (options.local_estop_requested()) safety.RequestEstop("local e-stop (SIGUSR1)", t);
+
+    out = safety.Update(t);
+    client.Command(out.action, out.translation_mm_s, out.rotation_rad_s, now_ms());
+
+    if (t >= next_state_s) {
+      next_state_s = t + config.state_period_s();
+      const DeviceReport report = client.report().value_or(DeviceReport{});
+      state.last_command_seq(safety.last_executed_seq());
+      state.stamp_s(EpochSeconds());
+      state.mode(ToMode(out.mode));
+      state.homed(report.homed);
+      state.estop_latched(safety.estop_latched());
+      state.inserted_mm(static_cast<float>(report.inserted_mm));
+      state.rotation_rad(static_cast<float>(report.rotation_rad));
+      state.translation_speed_mm_s(static_cast<float>(report.translation_speed_mm_s));
+      state.rotation_speed_rad_s(static_cast<float>(report.rotation_speed_rad_s));
+      state.fault(safety.fault());
+      state.reason(out.reason);
+      state.operator_in_control(safety.operator_in_control());
+      state.clamped_commands(safety.counters().clamped);
+      const auto& c = safety.counters();
+      state.refused_commands(c.stale + c.not_in_control + c.refused);
+      state_writer.Write(state);
+    }
+    next_tick += period;
+    if (next_tick < Clock::now()) next_tick = Clock::now();
+  }
+  // Leave the wire standing.
+  client.Command(DeviceAction::kStop, 0, 0, now_ms());
+  client.Poll(now_ms(), 20);
+  spdlog::info(
+      "manipulator stopped ({} commands, {} clamped, {} watchdog stops, {} faults, {} "
+      "e-stops)",
+      safety.counters().commands, safety.counters().clamped, safety.counters().watchdog_stops,
+      safety.counters().faults, safety.counters().estops);
+}
+
+}  // namespace gw::manipulator

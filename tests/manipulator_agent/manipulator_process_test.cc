@@ -1,0 +1,213 @@
+// gw-manipulator with the serial backend, end to end: gw-device-emu on a pseudo-terminal as the
+// device, commands and tracking over loopback DDS, ManipulatorState back. Homing before motion,
+// motion, the watchdog stop within its bound, the e-stop and its reset, an operator taking over
+// and giving back, and a device that disappears (its terminal closed) ending in FAULT.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "idl/dds/participant.h"
+#include "tests/support/child_process.h"
+
+namespace {
+
+namespace t = gw::testing;
+namespace tb = gw::tb::v2;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + name; }
+
+std::string WaitForPath(const std::string& file) {
+  const auto deadline = Clock::now() + 10s;
+  while (Clock::now() < deadline) {
+    std::ifstream in(file);
+    std::string path;
+    if (in >> path) return path;
+    std::this_thread::sleep_for(20ms);
+  }
+  return "";
+}
+
+class ManipulatorProcess : public ::testing::Test {
+ protected:
+  ManipulatorProcess()
+      : participant_([] {
+          gw::dds::ParticipantOptions o;
+          o.domain_id = static_cast<uint32_t>(t::TestDomain());
+          o.name = "manipulator_process_test";
+          return o;
+        }()),
+        policy_(participant_.MakeWriter<tb::ManipulatorCommand>()),
+        operator_(
+            participant_.MakeWriter<tb::ManipulatorCommand>("manipulator_command_safety_writer")),
+        tracking_(participant_.MakeWriter<tb::TrackingPoints>()),
+        states_(participant_.MakeReader<tb::ManipulatorState>()) {}
+
+  // The emulator on a pseudo-terminal and gw-manipulator on it; or, with `simulated`, only
+  // gw-manipulator with its in-process device.
+  void StartBoth(const std::vector<std::string>& emulator_flags = {}, bool simulated = false) {
+    dir_ = t::MakeTempDir("manipulator_process");
+    std::vector<std::string> manipulator = {Bin("gw-manipulator"), "--domain",
+                                            std::to_string(t::TestDomain())};
+    if (simulated) {
+      manipulator.insert(manipulator.end(), {"--backend", "simulated"});
+    } else {
+      std::vector<std::string> emu = {Bin("gw-device-emu"), "--path-file", dir_ + "/pty",
+                                      "--seconds", "90"};
+      emu.insert(emu.end(), emulator_flags.begin(), emulator_flags.end());
+      emulator_ = std::make_unique<t::ChildProcess>(emu, dir_ + "/emu.log");
+      const std::string pty = WaitForPath(dir_ + "/pty");
+      ASSERT_FALSE(pty.empty()) << emulator_->Output();
+      manipulator.insert(manipulator.end(), {"--serial-device", pty});
+    }
+    manipulator_ = std::make_unique<t::ChildProcess>(manipulator, dir_ + "/manipulator.log");
+    // The previous test's processes may still count as matched (until their lease ends): wait
+    // for a state from this one, then give its reader the moment to match our writers.
+    ASSERT_TRUE(states_.WaitForMatchedWriters(1, 20s)) << manipulator_->Output();
+    ASSERT_GE(Until(20.0, [](const tb::ManipulatorState&) { return true; }), 0)
+        << manipulator_->Output();
+    ASSERT_TRUE(policy_.WaitForMatchedReaders(1, 20s));
+    ASSERT_TRUE(operator_.WaitForMatchedReaders(1, 20s));
+    std::this_thread::sleep_for(300ms);
+  }
+
+  void Send(gw::dds::Writer<tb::ManipulatorCommand>& writer, uint64_t* seq, tb::CommandMode mode,
+            const std::string& source, float v = 0, float w = 0) {
+    tb::ManipulatorCommand c;
+    c.seq(++*seq);
+    c.mode(mode);
+    c.source(source);
+    c.translation_mm_s(v);
+    c.rotation_rad_s(w);
+    writer.Write(c);
+  }
+  void Track() {
+    tb::TrackingPoints p;
+    p.tip_valid(true);
+    tracking_.Write(p);
+  }
+  // The newest state after waiting `for_s` while sending `each` every 50 ms.
+  tb::ManipulatorState Watch(double for_s, const std::function<void()>& each = {}) {
+    tb::ManipulatorState last;
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(for_s));
+    while (Clock::now() < end) {
+      if (each) each();
+      Track();
+      const auto until = Clock::now() + 50ms;
+      while (Clock::now() < until) {
+        if (auto s = states_.WaitTakeNext(10ms)) last = *s;
+      }
+    }
+    return last;
+  }
+  // Waits until `done(state)` or the timeout; the seconds it took, or -1.
+  double Until(double timeout_s, const std::function<bool(const tb::ManipulatorState&)>& done) {
+    const auto start = Clock::now();
+    while (std::chrono::duration<double>(Clock::now() - start).count() < timeout_s) {
+      if (auto s = states_.WaitTakeNext(5ms); s && done(*s)) {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+      }
+    }
+    return -1;
+  }
+
+  // Homing before motion, motion, the watchdog stop within its bound.
+  void HomeMoveAndStop();
+
+  gw::dds::Participant participant_;
+  gw::dds::Writer<tb::ManipulatorCommand> policy_, operator_;
+  gw::dds::Writer<tb::TrackingPoints> tracking_;
+  gw::dds::Reader<tb::ManipulatorState> states_;
+  std::string dir_;
+  std::unique_ptr<t::ChildProcess> emulator_, manipulator_;
+  uint64_t policy_seq_ = 0, operator_seq_ = 0;
+};
+
+TEST_F(ManipulatorProcess, HomesMovesAndStopsOnItsWatchdog) {
+  StartBoth();
+  HomeMoveAndStop();
+}
+
+TEST_F(ManipulatorProcess, TheSimulatedBackendBehavesTheSame) {
+  StartBoth({}, true);
+  HomeMoveAndStop();
+}
+
+void ManipulatorProcess::HomeMoveAndStop() {
+  // Motion is refused before homing.
+  tb::ManipulatorState s =
+      Watch(0.5, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  EXPECT_FALSE(s.homed()) << manipulator_->Output();
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  s = Watch(2.0);
+  ASSERT_TRUE(s.homed()) << manipulator_->Output();
+  EXPECT_NEAR(s.inserted_mm(), -2, 0.01);  // at the switch, 2 mm outside the soft limit
+  s = Watch(1.0, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5, 1); });
+  EXPECT_EQ(s.mode(), tb::MANIPULATOR_MOVING) << s.reason();
+  EXPECT_NEAR(s.translation_speed_mm_s(), 5, 0.01);
+  EXPECT_GT(s.inserted_mm(), 2);  // from -2 mm, 1 s at 5 mm/s after a 0.1 s ramp
+  EXPECT_EQ(s.last_command_seq(), policy_seq_);
+  // The commands stop: the device stands within the watchdog (0.27 s) plus the deceleration
+  // (5 mm/s at 50 mm/s^2: 0.1 s), plus a state period and the device's status period.
+  const double stopped = Until(2.0, [](const tb::ManipulatorState& st) {
+    return st.translation_speed_mm_s() == 0 && st.rotation_speed_rad_s() == 0;
+  });
+  EXPECT_GT(stopped, 0.27);
+  EXPECT_LT(stopped, 0.27 + 0.1 + 0.05);
+  s = Watch(0.2);
+  EXPECT_EQ(s.mode(), tb::MANIPULATOR_WATCHDOG_STOP);
+  manipulator_->Signal(SIGTERM);
+  EXPECT_EQ(manipulator_->WaitExit(20s), 0) << manipulator_->Output();
+}
+
+TEST_F(ManipulatorProcess, EstopLatchesAndAnOperatorTakesOverAndGivesBack) {
+  StartBoth();
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed());
+  auto drive = [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 4); };
+  Watch(0.5, drive);
+  Send(policy_, &policy_seq_, tb::COMMAND_ESTOP, "policy");
+  const double estopped = Until(1.0, [](const tb::ManipulatorState& st) {
+    return st.estop_latched() && st.translation_speed_mm_s() == 0;
+  });
+  EXPECT_GE(estopped, 0) << manipulator_->Output();
+  tb::ManipulatorState s = Watch(0.5, drive);
+  EXPECT_EQ(s.mode(), tb::MANIPULATOR_ESTOP);
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
+  // Only an operator clears it; then the operator has control and the policy is ignored.
+  Send(policy_, &policy_seq_, tb::COMMAND_RESET_ESTOP, "policy");
+  EXPECT_TRUE(Watch(0.3).estop_latched());
+  Send(operator_, &operator_seq_, tb::COMMAND_RESET_ESTOP, "teleop");
+  s = Watch(0.3);
+  EXPECT_FALSE(s.estop_latched()) << manipulator_->Output();
+  EXPECT_TRUE(s.operator_in_control());
+  s = Watch(0.5, drive);
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
+  s = Watch(0.5, [&] { Send(operator_, &operator_seq_, tb::COMMAND_VELOCITY, "teleop", 2); });
+  EXPECT_NEAR(s.translation_speed_mm_s(), 2, 0.01);
+  Send(operator_, &operator_seq_, tb::COMMAND_RELEASE, "teleop");
+  s = Watch(0.3);
+  EXPECT_FALSE(s.operator_in_control());
+}
+
+TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
+  StartBoth({"--close-after-s", "6"});
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed());
+  const double fault =
+      Until(8.0, [](const tb::ManipulatorState& st) { return st.mode() == tb::MANIPULATOR_FAULT; });
+  ASSERT_GE(fault, 0) << manipulator_->Output();
+  const tb::ManipulatorState s =
+      Watch(0.3, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  EXPECT_EQ(s.mode(), tb::MANIPULATOR_FAULT);
+  EXPECT_NE(s.fault().find("link lost"), std::string::npos) << s.fault();
+  EXPECT_EQ(emulator_->WaitExit(10s), 0);
+}
+
+}  // namespace
