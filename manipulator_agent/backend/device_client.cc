@@ -21,6 +21,9 @@ void DeviceClient::Lose(const std::string& why) {
 void DeviceClient::Transmit(Frame frame, int64_t now_ms) {
   if (link_lost()) return;
   frame.seq = next_seq_++;
+  // A frame that replaces an unanswered one keeps the clock running: a device that answers
+  // nothing is lost however often the host sends.
+  if (!pending_) unanswered_since_ms_ = now_ms;
   pending_ = frame;
   pending_sent_ms_ = now_ms;
   pending_attempts_ = 0;
@@ -39,6 +42,11 @@ void DeviceClient::Resend(int64_t now_ms) {
     Lose(protocol::TypeName(pending_->type) + " seq " + std::to_string(pending_->seq) +
          " not acknowledged after " + std::to_string(settings_.max_retransmissions) +
          " retransmissions");
+    return;
+  }
+  if (now_ms - unanswered_since_ms_ >
+      settings_.ack_timeout_ms * (settings_.max_retransmissions + 1)) {
+    Lose("frames not acknowledged for " + std::to_string(now_ms - unanswered_since_ms_) + " ms");
     return;
   }
   ++pending_attempts_;
@@ -68,6 +76,7 @@ void DeviceClient::Handle(const Frame& frame, int64_t now_ms) {
         return;
       }
       hello_ = reply;
+      unanswered_since_ms_ = now_ms;
       if (pending_ && pending_->type == static_cast<uint8_t>(MessageType::kHello)) pending_.reset();
       spdlog::info(
           "device: protocol {}, max {} mm/s and {} rad/s, travel {}..{} mm, force "
@@ -80,7 +89,9 @@ void DeviceClient::Handle(const Frame& frame, int64_t now_ms) {
     }
     case MessageType::kAck: {
       const auto ack = protocol::ParseAck(frame);
-      if (!ack || !pending_ || ack->seq != pending_->seq) return;
+      if (!ack) return;
+      unanswered_since_ms_ = now_ms;  // an answer, even to a replaced frame: the device lives
+      if (!pending_ || ack->seq != pending_->seq) return;
       ++counters_.acked;
       pending_.reset();
       if (ack->seq + 1 == next_seq_ && !ready_ && hello_) {  // the SET_WATCHDOG after HELLO
@@ -96,7 +107,9 @@ void DeviceClient::Handle(const Frame& frame, int64_t now_ms) {
     }
     case MessageType::kNak: {
       const auto nak = protocol::ParseNak(frame);
-      if (!nak || !pending_ || nak->seq != pending_->seq) return;
+      if (!nak) return;
+      unanswered_since_ms_ = now_ms;
+      if (!pending_ || nak->seq != pending_->seq) return;
       ++counters_.naked;
       if (nak->reason == protocol::NakReason::kCrc) {
         Resend(now_ms);
@@ -111,6 +124,11 @@ void DeviceClient::Handle(const Frame& frame, int64_t now_ms) {
       const auto s = protocol::ParseStatus(frame);
       if (!s) return;
       ++counters_.statuses;
+      // STATUS answers a STATUS_REQUEST (the keepalive while nothing else is sent).
+      if (pending_ && pending_->type == static_cast<uint8_t>(MessageType::kStatusRequest)) {
+        pending_.reset();
+        unanswered_since_ms_ = now_ms;
+      }
       DeviceReport r;
       r.homed = (s->flags & protocol::status_flag::kHomed) != 0;
       r.homing = s->mode == protocol::DeviceMode::kHoming;

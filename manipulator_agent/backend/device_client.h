@@ -5,8 +5,9 @@
 //
 // One command is in flight at a time; a newer one replaces it (a stale velocity is never sent
 // after a fresh one). A command not acknowledged within ack_timeout_ms is sent again, at most
-// max_retransmissions times; then, or when the link reports an error, or when the device
-// answers with another protocol version, the link counts as lost (link_lost(), with the
+// max_retransmissions times; then (or when no frame, replaced or not, has been answered for
+// ack_timeout_ms x (max_retransmissions + 1)), or when the link reports an error, or when the
+// device answers with another protocol version, the link counts as lost (link_lost(), with the
 // reason), and it stays lost: the process's safety layer latches the fault.
 #pragma once
 
@@ -70,6 +71,7 @@ class DeviceClient {
   std::optional<protocol::Frame> pending_;
   int64_t pending_sent_ms_ = 0;
   int pending_attempts_ = 0;
+  int64_t unanswered_since_ms_ = 0;  // since the oldest frame still without an answer
   bool ready_ = false;
   std::string lost_;
   std::optional<protocol::HelloReplyPayload> hello_;

@@ -190,7 +190,7 @@ TEST_F(ManipulatorProcess, EstopLatchesAndAnOperatorTakesOverAndGivesBack) {
   s = Watch(0.5, drive);
   EXPECT_EQ(s.translation_speed_mm_s(), 0);
   s = Watch(0.5, [&] { Send(operator_, &operator_seq_, tb::COMMAND_VELOCITY, "teleop", 2); });
-  EXPECT_NEAR(s.translation_speed_mm_s(), 2, 0.01);
+  EXPECT_NEAR(s.translation_speed_mm_s(), 2, 0.01) << s.reason() << "\n" << manipulator_->Output();
   Send(operator_, &operator_seq_, tb::COMMAND_RELEASE, "teleop");
   s = Watch(0.3);
   EXPECT_FALSE(s.operator_in_control());
