@@ -5,7 +5,7 @@
 #   manipulator_device    the device side: motion models and the firmware logic (emulator, twin)
 #   manipulator_backend   the host's device link: serial port, in-process device, protocol client
 #   manipulator_node      the gw-manipulator process on the DDS domain
-#   gw-manipulator, gw-device-emu   the executables
+#   gw-manipulator, gw-device-emu, gw-teleop   the executables
 add_library(manipulator_agent STATIC manipulator_agent_config.cc)
 target_include_directories(manipulator_agent PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(manipulator_agent PUBLIC idl_config)
@@ -39,7 +39,7 @@ target_link_libraries(manipulator_backend PUBLIC manipulator_device manipulator_
                       manipulator_protocol spdlog::spdlog)
 target_compile_options(manipulator_backend PRIVATE ${GWNAV_WARNINGS})
 
-add_library(manipulator_node STATIC node/manipulator_node.cc)
+add_library(manipulator_node STATIC node/manipulator_node.cc node/teleop_keys.cc)
 target_include_directories(manipulator_node PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(manipulator_node PUBLIC manipulator_backend idl runtime)
 target_compile_options(manipulator_node PRIVATE ${GWNAV_WARNINGS})
@@ -51,3 +51,7 @@ target_compile_options(gw-manipulator PRIVATE ${GWNAV_WARNINGS})
 add_executable(gw-device-emu tools/gw_device_emu_main.cc)
 target_link_libraries(gw-device-emu PRIVATE manipulator_device runtime util)
 target_compile_options(gw-device-emu PRIVATE ${GWNAV_WARNINGS})
+
+add_executable(gw-teleop tools/gw_teleop_main.cc)
+target_link_libraries(gw-teleop PRIVATE manipulator_node runtime)
+target_compile_options(gw-teleop PRIVATE ${GWNAV_WARNINGS})

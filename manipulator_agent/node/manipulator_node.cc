@@ -123,12 +123,11 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   SafetyOutput out;
   tb::ManipulatorState state;
   while (!options.stop_requested()) {
-    // The device first (it may take until the tick is due), then the commands and tracking.
-    const int wait_ms = static_cast<int>(std::max<int64_t>(
-        0,
-        std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - Clock::now()).count()));
-    client.Poll(now_ms(), wait_ms);
+    // Wake at least every millisecond: a command is acted on when it arrives, not at the next
+    // tick (the command-to-device latency is one of the safety layer's figures).
+    client.Poll(now_ms(), 1);
     const double t = now_s();
+    bool act = Clock::now() >= next_tick;
     if (client.report() && client.report_ms() != last_report_ms) {
       last_report_ms = client.report_ms();
       safety.OnDeviceReport(*client.report(), t);
@@ -136,6 +135,7 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
     if (client.link_lost() && !link_reported_lost) {
       link_reported_lost = true;
       safety.OnLinkLost(client.lost_reason(), t);
+      act = true;
     }
     while (auto sample = commands.TakeNext()) {
       Command command = ToCommand(*sample);
@@ -144,15 +144,16 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
         spdlog::warn("command seq {} from {} refused: {}", sample->seq(), sample->source(),
                      safety.last_refusal());
       }
+      act = true;
     }
     while (auto points = tracking.TakeNext()) safety.OnTracking(points->tip_valid(), t);
-    if (options.local_estop_requested()) safety.RequestEstop("local e-stop (SIGUSR1)", t);
-
-    out = safety.Update(t);
-    client.Command(out.action, out.translation_mm_s, out.rotation_rad_s, now_ms());
-
+    if (options.local_estop_requested()) {
+      safety.RequestEstop("local e-stop (SIGUSR1)", t);
+      act = true;
+    }
     if (t >= next_state_s) {
-      next_state_s = t + config.state_period_s();
+      // On the period's grid, so that a late loop does not stretch the period.
+      next_state_s = std::max(next_state_s + config.state_period_s(), t - config.state_period_s());
       const DeviceReport report = client.report().value_or(DeviceReport{});
       state.last_command_seq(safety.last_executed_seq());
       state.stamp_s(EpochSeconds());
@@ -171,8 +172,13 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
       state.refused_commands(c.stale + c.not_in_control + c.refused);
       state_writer.Write(state);
     }
-    next_tick += period;
-    if (next_tick < Clock::now()) next_tick = Clock::now();
+    if (!act) continue;
+    if (Clock::now() >= next_tick) {
+      next_tick += period;
+      if (next_tick < Clock::now()) next_tick = Clock::now() + period;
+    }
+    out = safety.Update(t);
+    client.Command(out.action, out.translation_mm_s, out.rotation_rad_s, now_ms());
   }
   // Leave the wire standing.
   client.Command(DeviceAction::kStop, 0, 0, now_ms());

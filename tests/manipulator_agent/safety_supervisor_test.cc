@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kTick = 0.01;
 
-// The default config's limits: 10 mm/s, 6.28 rad/s, 50 mm/s^2, 30 rad/s^2, 0..300 mm, 0.27 s.
+// The default config's limits: 10 mm/s, 6.28 rad/s, 50 mm/s^2, 30 rad/s^2, 0..300 mm, 0.25 s.
 SafetyLimits DefaultLimits() {
   gw::config::ManipulatorAgentConfig config;
   gw::config::LoadConfigFile(
@@ -212,22 +212,24 @@ TEST(SafetySupervisor, TheWatchdogStopsWithinItsTimeoutAndCommandsResume) {
   rig.Drive(0.49, CommandKind::kVelocity, 10, 3);
   rig.Send(CommandKind::kVelocity, 10, 3);
   const double last_command_s = rig.now();
-  // Still following until the timeout (0.27 s), then decelerating at 50 mm/s^2: 10 mm/s stops
-  // in 0.2 s, so the set-point is zero 0.47 s after the last command.
+  // Still following until the timeout (0.25 s), then decelerating at 50 mm/s^2: 10 mm/s stops
+  // in 0.2 s, so the set-point is zero 0.45 s after the last command.
+  const double timeout = rig.safety().limits().watchdog_timeout_s;
+  ASSERT_EQ(timeout, 0.25);
   double stop_started = -1, stopped_at = -1;
   for (int k = 0; k < 100; ++k) {
     rig.Tick();
     const double since = rig.now() - last_command_s;
-    if (since < 0.27 - 1e-9) {
+    if (since < timeout - 1e-9) {
       ASSERT_NEAR(rig.last().translation_mm_s, 10, 1e-9) << since;
     }
     if (stop_started < 0 && rig.last().mode == SafetyMode::kWatchdogStop) stop_started = since;
     if (stopped_at < 0 && rig.last().translation_mm_s == 0 && rig.last().rotation_rad_s == 0)
       stopped_at = since;
   }
-  EXPECT_NEAR(stop_started, 0.28, 0.0101);
-  EXPECT_GT(stopped_at, 0.27);
-  EXPECT_LE(stopped_at, 0.27 + 10.0 / 50 + 2 * kTick);
+  EXPECT_NEAR(stop_started, timeout + kTick, 0.0101);
+  EXPECT_GT(stopped_at, timeout);
+  EXPECT_LE(stopped_at, timeout + 10.0 / 50 + 2 * kTick);
   EXPECT_EQ(rig.last().mode, SafetyMode::kWatchdogStop);
   EXPECT_EQ(rig.safety().counters().watchdog_stops, 1u);
   rig.Drive(0.3, CommandKind::kVelocity, 4, 0);

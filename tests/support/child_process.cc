@@ -26,6 +26,9 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::string output_pat
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
+    // No child reads the test's terminal: stdin is /dev/null.
+    const int null_fd = ::open("/dev/null", O_RDONLY);
+    if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
     ::execv(args[0], args.data());

@@ -1,6 +1,6 @@
-// A child process for multi-process tests and benchmarks: started with fork + exec, its stdout
-// and stderr written to a file, always ended (SIGKILL by recorded pid, then reaped) when the
-// object goes away, so no test leaves a process behind.
+// A child process for multi-process tests and benchmarks: started with fork + exec, its stdin
+// /dev/null, its stdout and stderr written to a file, always ended (SIGKILL by recorded pid, then
+// reaped) when the object goes away, so no test leaves a process behind.
 #pragma once
 
 #include <sys/types.h>
