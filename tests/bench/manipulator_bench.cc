@@ -207,14 +207,26 @@ int main(int argc, char** argv) {
       while (auto x = states.TakeNext()) s = *x;
       return s;
     };
-    send(policy, &policy_seq, tb::COMMAND_HOME, "policy", 0);
-    for_a_while(2.5, 50ms, [] {});
-    if (!newest_state().homed()) throw std::runtime_error("no homing:\n" + manipulator.Output());
+    // Both directions matched: a state came, and the reader had a moment to match our writers
+    // (a command written before that is lost: the profile keeps commands for 100 ms only).
+    if (!states.WaitTakeNext(30s))
+      throw std::runtime_error("no ManipulatorState:\n" + manipulator.Output());
+    std::this_thread::sleep_for(300ms);
+    bool homed = false;
+    for (int attempt = 0; attempt < 3 && !homed; ++attempt) {
+      send(policy, &policy_seq, tb::COMMAND_HOME, "policy", 0);
+      for_a_while(2.5, 50ms, [] {});
+      homed = newest_state().homed();
+    }
+    if (!homed) throw std::runtime_error("no homing:\n" + manipulator.Output());
 
     // 1. Command to device: small steps, each passed through the ramp at once.
     std::fprintf(stderr, "[manipulator_bench] command -> device\n");
     std::vector<std::pair<float, Clock::time_point>> written;
     float value = 1.0f;
+    // At 1 mm/s first: the ramp from standstill takes 20 ms, and is not what is measured.
+    for_a_while(0.5, 40ms,
+                [&] { send(policy, &policy_seq, tb::COMMAND_VELOCITY, "policy", value); });
     for_a_while(8.0, 40ms, [&] {
       value += 0.001f;
       written.push_back({value, send(policy, &policy_seq, tb::COMMAND_VELOCITY, "policy", value)});

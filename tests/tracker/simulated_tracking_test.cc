@@ -15,15 +15,25 @@
 namespace gw::tracker {
 namespace {
 
-TEST(SimulatedTracking, TipWithinHalfAMillimetreOnTheYPhantom) {
+// The default configs, the Y phantom and the default C-arm over it.
+struct YPhantom {
   gw::config::ActorWorkerConfig actor;
-  gw::config::LoadConfigFile(gw::deploy::DefaultConfigPath("actor_worker"), &actor);
   gw::config::TrackerConfig base;
-  gw::config::LoadConfigFile(gw::deploy::DefaultConfigPath("tracker"), &base);
-  const gw::sim::VesselTree vessel(gw::sim::testing::YBifurcation(40));
-  const gw::sim::CArm carm(gw::sim::CArmFromConfig(actor.sim().imaging(), vessel));
-  const gw::sim::ActionLimits limits{actor.task().max_rotation_speed_rad_s(),
-                                     actor.task().max_translation_speed_mm_s()};
+  gw::sim::VesselTree vessel{gw::sim::testing::YBifurcation(40)};
+  gw::sim::CArm carm;
+  gw::sim::ActionLimits limits;
+
+  YPhantom() : carm(gw::sim::CArmGeometry{}) {
+    gw::config::LoadConfigFile(gw::deploy::DefaultConfigPath("actor_worker"), &actor);
+    gw::config::LoadConfigFile(gw::deploy::DefaultConfigPath("tracker"), &base);
+    carm = gw::sim::CArm(gw::sim::CArmFromConfig(actor.sim().imaging(), vessel));
+    limits = {actor.task().max_rotation_speed_rad_s(), actor.task().max_translation_speed_mm_s()};
+  }
+};
+
+TEST(SimulatedTracking, TipWithinHalfAMillimetreOnTheYPhantom) {
+  const YPhantom y;
+  const auto& [actor, base, vessel, carm, limits] = y;
   TrackingAccuracy accuracy;
   for (Manoeuvre manoeuvre : {Manoeuvre::kStraightPush, Manoeuvre::kWiggle}) {
     const SimulatedEpisode episode = SimulateEpisode(
@@ -47,14 +57,8 @@ TEST(SimulatedTracking, TipWithinHalfAMillimetreOnTheYPhantom) {
 // well under a millimetre in the right branch; a wiggle rides along the 4 mm trunk's wall, at a
 // depth one view cannot see, so its 3-D error is bounded by the lumen, not by the tracker.
 TEST(SimulatedTracking, BackProjectionOnTheYPhantom) {
-  gw::config::ActorWorkerConfig actor;
-  gw::config::LoadConfigFile(gw::deploy::DefaultConfigPath("actor_worker"), &actor);
-  gw::config::TrackerConfig base;
-  gw::config::LoadConfigFile(gw::deploy::DefaultConfigPath("tracker"), &base);
-  const gw::sim::VesselTree vessel(gw::sim::testing::YBifurcation(40));
-  const gw::sim::CArm carm(gw::sim::CArmFromConfig(actor.sim().imaging(), vessel));
-  const gw::sim::ActionLimits limits{actor.task().max_rotation_speed_rad_s(),
-                                     actor.task().max_translation_speed_mm_s()};
+  const YPhantom y;
+  const auto& [actor, base, vessel, carm, limits] = y;
   for (Manoeuvre manoeuvre : {Manoeuvre::kStraightPush, Manoeuvre::kWiggle}) {
     const SimulatedEpisode episode = SimulateEpisode(
         actor.sim(), vessel, 1.0 / actor.task().control_frequency_hz(), limits, manoeuvre, 60, 1);
