@@ -14,8 +14,12 @@ function(gwnav_fastddsgen out_sources out_dir)
       ${out_dir}/${stem}PubSubTypes.h ${out_dir}/${stem}PubSubTypes.cxx)
     add_custom_command(
       OUTPUT ${generated}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-      COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -d ${out_dir} ${idl_abs}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir} ${out_dir}/fastddsgen_tmp
+      # Its preprocessor's temporary files in the build tree, not in /tmp, and no JVM perf
+      # data folder (/tmp/hsperfdata_USER) either.
+      COMMAND ${CMAKE_COMMAND} -E env JAVA_TOOL_OPTIONS=-XX:-UsePerfData
+              ${FASTDDSGEN_EXECUTABLE} -replace -cs -t ${out_dir}/fastddsgen_tmp -d ${out_dir}
+              ${idl_abs}
       DEPENDS ${idl_abs}
       COMMENT "fastddsgen ${stem}.idl"
       VERBATIM)
