@@ -125,6 +125,40 @@ int RunStatus(gw::dds::Participant& p, uint32_t instances,
   return 0;
 }
 
+// A policy as a process: HOME, then a velocity every 50 ms with valid TrackingPoints, until
+// stopped or killed (the manipulator's watchdog must then stop the wire).
+int RunDrive(gw::dds::Participant& p, double velocity_mm_s,
+             std::chrono::steady_clock::time_point deadline) {
+  using namespace gw::tb::v2;
+  auto commands = p.MakeWriter<ManipulatorCommand>();
+  auto tracking = p.MakeWriter<TrackingPoints>();
+  if (!commands.WaitForMatchedReaders(1, 20s)) return 1;
+  std::this_thread::sleep_for(300ms);  // the reader's side of the match
+  uint64_t seq = 0;
+  auto send = [&](CommandMode mode, float v) {
+    ManipulatorCommand c;
+    c.seq(++seq);
+    c.mode(mode);
+    c.source("policy");
+    c.translation_mm_s(v);
+    commands.Write(c);
+    TrackingPoints t;
+    t.tip_valid(true);
+    tracking.Write(t);
+  };
+  send(COMMAND_HOME, 0);
+  const auto homing_done = std::chrono::steady_clock::now() + 2500ms;
+  RunUntilStopped(homing_done, 50ms, [&] {
+    TrackingPoints t;
+    t.tip_valid(true);
+    tracking.Write(t);
+  });
+  std::cout << "driving" << std::endl;
+  RunUntilStopped(deadline, 50ms,
+                  [&] { send(COMMAND_VELOCITY, static_cast<float>(velocity_mm_s)); });
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,6 +178,8 @@ int main(int argc, char** argv) {
   weights.AddFlag("version", "V", "version (also the content seed)", "1");
   cli.AddSubcommand("status", "Publishes ActorStatus instances.")
       .AddFlag("instances", "N", "ActorStatus instances", "30");
+  cli.AddSubcommand("drive", "A policy: HOME, then a velocity every 50 ms, with tracking.")
+      .AddFlag("mm-s", "V", "translation velocity", "5");
   try {
     if (!cli.Parse(argc, argv)) {
       std::cout << cli.Usage();
@@ -171,6 +207,7 @@ int main(int argc, char** argv) {
       return RunWeights(participant, static_cast<size_t>(flags.GetInt("floats", 1, 100000000)),
                         static_cast<uint64_t>(flags.GetInt("version", 0, INT64_MAX)), deadline);
     }
+    if (mode == "drive") return RunDrive(participant, flags.GetDouble("mm-s"), deadline);
     if (mode == "status") {
       return RunStatus(participant, static_cast<uint32_t>(flags.GetInt("instances", 1, 1000)),
                        deadline);

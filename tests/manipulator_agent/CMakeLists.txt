@@ -2,7 +2,7 @@ gwnav_test(frame_codec_test unit SOURCES frame_codec_test.cc LIBS manipulator_pr
 gwnav_test(safety_supervisor_test unit SOURCES safety_supervisor_test.cc
            LIBS manipulator_safety manipulator_agent runtime)
 gwnav_test(manipulator_process_test integration SOURCES manipulator_process_test.cc LIBS idl)
-add_dependencies(manipulator_process_test gw-manipulator gw-device-emu)
+add_dependencies(manipulator_process_test gw-manipulator gw-device-emu gw-wire-peer)
 gwnav_test(device_firmware_test unit SOURCES device_firmware_test.cc LIBS manipulator_backend)
 gwnav_test(teleop_keys_test unit SOURCES teleop_keys_test.cc LIBS manipulator_node)
 add_dependencies(teleop_keys_test gw-teleop)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -86,8 +87,9 @@ class ManipulatorProcess : public ::testing::Test {
     writer.Write(c);
   }
   void Track() {
+    if (!send_tracking_) return;
     tb::TrackingPoints p;
-    p.tip_valid(true);
+    p.tip_valid(tip_valid_);
     tracking_.Write(p);
   }
   // The newest state after waiting `for_s` while sending `each` every 50 ms.
@@ -123,6 +125,7 @@ class ManipulatorProcess : public ::testing::Test {
   gw::dds::Writer<tb::ManipulatorCommand> policy_, operator_;
   gw::dds::Writer<tb::TrackingPoints> tracking_;
   gw::dds::Reader<tb::ManipulatorState> states_;
+  bool send_tracking_ = true, tip_valid_ = true;
   std::string dir_;
   std::unique_ptr<t::ChildProcess> emulator_, manipulator_;
   uint64_t policy_seq_ = 0, operator_seq_ = 0;
@@ -194,6 +197,67 @@ TEST_F(ManipulatorProcess, EstopLatchesAndAnOperatorTakesOverAndGivesBack) {
   Send(operator_, &operator_seq_, tb::COMMAND_RELEASE, "teleop");
   s = Watch(0.3);
   EXPECT_FALSE(s.operator_in_control());
+}
+
+TEST_F(ManipulatorProcess, LostTrackingStopsThePolicyAndTravelEndsAtItsLimit) {
+  StartBoth();
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed());
+  auto drive = [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); };
+  ASSERT_NEAR(Watch(0.5, drive).translation_speed_mm_s(), 5, 0.01);
+  tip_valid_ = false;  // the tracker reports the tip lost
+  tb::ManipulatorState s = Watch(0.5, drive);
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
+  EXPECT_EQ(s.reason(), "tracking lost");
+  tip_valid_ = true;
+  ASSERT_NEAR(Watch(0.5, drive).translation_speed_mm_s(), 5, 0.01);
+  send_tracking_ = false;  // the tracker goes quiet: after its 0.267 s deadline, lost as well
+  s = Watch(0.6, drive);
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
+  EXPECT_EQ(s.reason(), "tracking lost");
+  send_tracking_ = true;
+  // Retracting towards the soft limit at 0 mm ends there, clear of the switch at -2 mm.
+  s = Watch(2.0, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", -10); });
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
+  EXPECT_GE(s.inserted_mm(), -0.01);
+  EXPECT_LT(s.inserted_mm(), 0.5);
+  EXPECT_EQ(s.mode(), tb::MANIPULATOR_IDLE) << s.reason() << s.fault();
+}
+
+// The commanding process dies (SIGKILL, no goodbye): the watchdog stops the wire within its
+// bound, counted from the kill (its last command was at most 50 ms earlier).
+TEST_F(ManipulatorProcess, AKilledPolicyProcessEndsInAStop) {
+  StartBoth();
+  t::ChildProcess policy({Bin("gw-wire-peer"), "drive", "--domain", std::to_string(t::TestDomain()),
+                          "--mm-s", "5", "--seconds", "60"},
+                         dir_ + "/policy.log");
+  ASSERT_TRUE(policy.WaitForOutput("driving", 30s)) << policy.Output();
+  ASSERT_GE(Until(3.0,
+                  [](const tb::ManipulatorState& st) {
+                    return std::abs(st.translation_speed_mm_s() - 5) < 0.01;
+                  }),
+            0)
+      << manipulator_->Output();
+  policy.Signal(SIGKILL);
+  const double stopped = Until(2.0, [](const tb::ManipulatorState& st) {
+    return st.translation_speed_mm_s() == 0 && st.rotation_speed_rad_s() == 0;
+  });
+  EXPECT_GT(stopped, 0.0) << manipulator_->Output();
+  EXPECT_LT(stopped, 0.25 + 0.1 + 0.05);  // watchdog + deceleration from 5 mm/s + reporting
+  EXPECT_EQ(Watch(0.1).mode(), tb::MANIPULATOR_WATCHDOG_STOP);
+}
+
+// An operator's first command takes control within one control period (133 ms).
+TEST_F(ManipulatorProcess, TheOperatorTakesOverWithinOneControlPeriod) {
+  StartBoth();
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed());
+  Watch(0.5, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  Send(operator_, &operator_seq_, tb::COMMAND_VELOCITY, "teleop", 1);
+  const double taken =
+      Until(1.0, [](const tb::ManipulatorState& st) { return st.operator_in_control(); });
+  EXPECT_GE(taken, 0.0);
+  EXPECT_LT(taken, 1.0 / 7.5);
 }
 
 TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
