@@ -347,7 +347,10 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
   // tick (as long as the last) can carry. The braking curve assumes 80 % of the acceleration
   // limit: a margin for ticks that are not all equally long.
   const double a = limits_.max_translation_acceleration_mm_s2;
-  const double x = device_.inserted_mm;
+  // Where the carriage is now: the last report (up to a status period old) carried forward at
+  // its speed.
+  const double x =
+      device_.inserted_mm + device_.translation_speed_mm_s * std::max(0.0, now_s - last_report_s_);
   const double tick_s = std::max(dt, 1e-3);
   auto towards_max = [&](double distance_mm) {
     return std::min(BrakingSpeed(distance_mm, kBrakingShare * a, tick_s),

@@ -152,6 +152,36 @@ TEST(DeviceFirmware, EstopBrakesAtOnceAndResetsOnlyStanding) {
   EXPECT_FALSE(bench.firmware().estop_latched());
 }
 
+TEST(RampMotionModel, BacklashLetsTheWireLagWhenTheCarriageReverses) {
+  RampMotionSettings settings;
+  settings.backlash_mm = 0.6;
+  RampMotionModel model(settings);
+  model.SetTarget(5, 0);
+  for (int k = 0; k < 1000; ++k) model.Step(0.001);  // 1 s forward
+  const MotionState forward = model.State();
+  // Pushing: the wire trails the carriage by half the slack.
+  EXPECT_NEAR(forward.inserted_mm - forward.wire_inserted_mm, 0.3, 1e-9);
+  model.SetTarget(-5, 0);
+  for (int k = 0; k < 300; ++k) model.Step(0.001);  // reversing: the slack is taken up first
+  const MotionState back = model.State();
+  EXPECT_LT(back.inserted_mm, forward.inserted_mm - 0.6);
+  EXPECT_NEAR(back.wire_inserted_mm - back.inserted_mm, 0.3, 1e-9);
+  EXPECT_NEAR(forward.wire_inserted_mm - back.wire_inserted_mm,
+              (forward.inserted_mm - back.inserted_mm) - 0.6, 1e-9);
+}
+
+TEST(RampMotionModel, AccelerationLimitsAndTheHardLimitSwitch) {
+  RampMotionSettings settings;
+  RampMotionModel model(settings);
+  model.SetTarget(20, 0);
+  model.Step(0.01);
+  EXPECT_NEAR(model.State().translation_speed_mm_s, 1.0, 1e-9);  // 100 mm/s^2 for 10 ms
+  for (int k = 0; k < 20000; ++k) model.Step(0.001);  // 20 s at 20 mm/s: far past the end
+  EXPECT_TRUE(model.State().at_max_switch);
+  EXPECT_EQ(model.State().translation_speed_mm_s, 0);
+  EXPECT_LE(model.State().inserted_mm, settings.travel_max_mm);
+}
+
 int64_t ElapsedMs(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
                                                                start)

@@ -260,6 +260,33 @@ TEST_F(ManipulatorProcess, TheOperatorTakesOverWithinOneControlPeriod) {
   EXPECT_LT(taken, 1.0 / 7.5);
 }
 
+TEST_F(ManipulatorProcess, SigusrOneIsALocalEstop) {
+  StartBoth();
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed());
+  Watch(0.5, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  manipulator_->Signal(SIGUSR1);
+  const double latched = Until(1.0, [](const tb::ManipulatorState& st) {
+    return st.estop_latched() && st.translation_speed_mm_s() == 0;
+  });
+  EXPECT_GE(latched, 0.0) << manipulator_->Output();
+  EXPECT_LT(latched, 0.1);
+  EXPECT_NE(manipulator_->Output().find("local e-stop (SIGUSR1)"), std::string::npos);
+}
+
+TEST_F(ManipulatorProcess, ADeviceThatAnswersGarbageIsAFault) {
+  StartBoth({"--garbage-after-s", "5"});
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed());
+  const double fault =
+      Until(8.0, [](const tb::ManipulatorState& st) { return st.mode() == tb::MANIPULATOR_FAULT; });
+  ASSERT_GE(fault, 0) << manipulator_->Output();
+  const tb::ManipulatorState s =
+      Watch(0.3, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  EXPECT_EQ(s.mode(), tb::MANIPULATOR_FAULT);
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
+}
+
 TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
   StartBoth({"--close-after-s", "6"});
   Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");

@@ -56,10 +56,10 @@ class Rig {
     return safety_.OnCommand(c, t_);
   }
 
-  // One control tick: the set-point, the device following it, its report and the tracking.
+  // One control tick: the device has followed the last set-point over the tick and reports
+  // where it is now, the tracking is reported, and the supervisor decides the next set-point.
   const SafetyOutput& Tick() {
     t_ += kTick;
-    last_ = safety_.Update(t_);
     if (last_.action == DeviceAction::kHome) homing_ticks_ = 3;
     if (last_.action == DeviceAction::kResetEstop) device_.estop_latched = false;
     if (homing_ticks_ > 0) {
@@ -76,6 +76,7 @@ class Rig {
     device_.rotation_rad += device_.rotation_speed_rad_s * kTick;
     if (device_answers_) safety_.OnDeviceReport(device_, t_);
     if (tracking_reports_) safety_.OnTracking(tracking_valid_, t_);
+    last_ = safety_.Update(t_);
     return last_;
   }
   void Run(double seconds) {
