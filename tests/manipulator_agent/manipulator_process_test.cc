@@ -120,6 +120,21 @@ class ManipulatorProcess : public ::testing::Test {
 
   // Homing before motion, motion, the watchdog stop within its bound.
   void HomeMoveAndStop();
+  // Homes, waits for the device's failure to become a FAULT, and checks that velocity commands
+  // then move nothing; returns the last state.
+  tb::ManipulatorState HomeThenFault() {
+    Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+    EXPECT_TRUE(Watch(2.0).homed());
+    EXPECT_GE(
+        Until(8.0,
+              [](const tb::ManipulatorState& st) { return st.mode() == tb::MANIPULATOR_FAULT; }),
+        0)
+        << manipulator_->Output();
+    const tb::ManipulatorState s =
+        Watch(0.3, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+    EXPECT_EQ(s.mode(), tb::MANIPULATOR_FAULT);
+    return s;
+  }
 
   gw::dds::Participant participant_;
   gw::dds::Writer<tb::ManipulatorCommand> policy_, operator_;
@@ -276,27 +291,15 @@ TEST_F(ManipulatorProcess, SigusrOneIsALocalEstop) {
 
 TEST_F(ManipulatorProcess, ADeviceThatAnswersGarbageIsAFault) {
   StartBoth({"--garbage-after-s", "5"});
-  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
-  ASSERT_TRUE(Watch(2.0).homed());
-  const double fault =
-      Until(8.0, [](const tb::ManipulatorState& st) { return st.mode() == tb::MANIPULATOR_FAULT; });
-  ASSERT_GE(fault, 0) << manipulator_->Output();
-  const tb::ManipulatorState s =
-      Watch(0.3, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
-  EXPECT_EQ(s.mode(), tb::MANIPULATOR_FAULT);
+  const tb::ManipulatorState s = HomeThenFault();
   EXPECT_EQ(s.translation_speed_mm_s(), 0);
+  // No STATUS decodes any more: the link timeout (0.1 s) fires before the retransmissions end.
+  EXPECT_NE(s.fault().find("no device status"), std::string::npos) << s.fault();
 }
 
 TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
   StartBoth({"--close-after-s", "6"});
-  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
-  ASSERT_TRUE(Watch(2.0).homed());
-  const double fault =
-      Until(8.0, [](const tb::ManipulatorState& st) { return st.mode() == tb::MANIPULATOR_FAULT; });
-  ASSERT_GE(fault, 0) << manipulator_->Output();
-  const tb::ManipulatorState s =
-      Watch(0.3, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
-  EXPECT_EQ(s.mode(), tb::MANIPULATOR_FAULT);
+  const tb::ManipulatorState s = HomeThenFault();
   EXPECT_NE(s.fault().find("link lost"), std::string::npos) << s.fault();
   EXPECT_EQ(emulator_->WaitExit(10s), 0);
 }
