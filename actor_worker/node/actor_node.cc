@@ -95,20 +95,12 @@ class ActorNode {
   std::atomic<float> published_steps_per_s_{0};
 };
 
-gw::dds::ParticipantOptions ParticipantFor(const ActorNodeOptions& o) {
-  gw::dds::ParticipantOptions p;
-  p.domain_id = o.config.dds().domain_id();
-  p.profile = o.config.dds().transport_profile();
-  p.profiles_file = o.config.dds().profiles_file();
-  p.name = "actor_worker:" + std::to_string(o.actor_id);
-  return p;
-}
-
 ActorNode::ActorNode(const ActorNodeOptions& o, std::unique_ptr<NavigationTask> task)
     : o_(o),
       task_(std::move(task)),
       dims_(task_->dims()),
-      participant_(ParticipantFor(o)),
+      participant_(gw::dds::ParticipantOptionsFor(o.config.dds(),
+                                                  "actor_worker:" + std::to_string(o.actor_id))),
       weights_reader_(participant_.MakeReader<wire::PolicyWeights>()),
       control_reader_(participant_.MakeReader<wire::ActorControl>()),
       stats_reader_(participant_.MakeReader<wire::TrainingStats>()),

@@ -3,6 +3,16 @@
 // headers costs about 9 s to compile on a 2-core machine.
 #include "idl/dds/participant.h"
 
+#include <fastdds/rtps/common/Locator.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -17,21 +27,13 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/common/Locator.h>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
-#include <spdlog/spdlog.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <condition_variable>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
+
+#include "idl/config/dds.pb.h"
 
 namespace gw::dds {
 
@@ -92,6 +94,15 @@ void EnsureProfilesLoaded(const std::string& path) {
 }
 
 }  // namespace
+
+ParticipantOptions ParticipantOptionsFor(const gw::config::DdsConfig& dds, std::string name) {
+  ParticipantOptions options;
+  options.domain_id = static_cast<uint32_t>(dds.domain_id());
+  options.profile = dds.transport_profile();
+  options.profiles_file = dds.profiles_file();
+  options.name = std::move(name);
+  return options;
+}
 
 std::string ResolveProfilesFile() {
   if (const char* env = std::getenv("GWNAV_QOS_PROFILES"); env && *env) return env;

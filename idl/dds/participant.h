@@ -28,6 +28,10 @@
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 
+namespace gw::config {
+class DdsConfig;
+}
+
 namespace gw::dds {
 
 namespace detail {
@@ -48,6 +52,10 @@ struct ParticipantOptions {
   std::string name;                  // shown to other participants, e.g. "actor_worker:3"
   std::string profiles_file;         // empty: ResolveProfilesFile()
 };
+
+// The options of a process's participant from its config's dds block (domain, transport
+// profile, profiles file) and the name it shows to the others.
+ParticipantOptions ParticipantOptionsFor(const gw::config::DdsConfig& dds, std::string name);
 
 // The profiles file to load: $GWNAV_QOS_PROFILES if set, else share/gwnav/qos_profiles.xml
 // next to the running executable's bin/ folder, else the copy in the source tree.

@@ -104,15 +104,6 @@ class LearnerNode {
   std::vector<int64_t> staleness_;  // versions behind, per episode of this progress period
 };
 
-gw::dds::ParticipantOptions ParticipantFor(const gw::config::LearnerConfig& c) {
-  gw::dds::ParticipantOptions p;
-  p.domain_id = c.dds().domain_id();
-  p.profile = c.dds().transport_profile();
-  p.profiles_file = c.dds().profiles_file();
-  p.name = "learner";
-  return p;
-}
-
 TrainingRunOptions RunOptionsFor(const LearnerNodeOptions& o) {
   TrainingRunOptions r;
   r.config = o.config;
@@ -131,7 +122,7 @@ LearnerNode::LearnerNode(const LearnerNodeOptions& o)
       learner_(run_.learner()),
       dims_(run_.dims()),
       assembler_(dims_, o.config.task().max_episode_steps(), task_fingerprint_),
-      participant_(ParticipantFor(o.config)),
+      participant_(gw::dds::ParticipantOptionsFor(o.config.dds(), "learner")),
       chunk_reader_(participant_.MakeReader<wire::EpisodeChunk>()),
       status_reader_(participant_.MakeReader<wire::ActorStatus>()),
       eval_reader_(participant_.MakeReader<wire::EvalResult>()),

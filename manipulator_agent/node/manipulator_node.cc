@@ -85,12 +85,7 @@ tb::ManipulatorMode ToMode(SafetyMode mode) {
 
 void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   const auto& config = options.config;
-  gw::dds::ParticipantOptions po;
-  po.domain_id = static_cast<uint32_t>(config.dds().domain_id());
-  po.profile = config.dds().transport_profile();
-  po.profiles_file = config.dds().profiles_file();
-  po.name = "manipulator";
-  gw::dds::Participant participant(po);
+  gw::dds::Participant participant(gw::dds::ParticipantOptionsFor(config.dds(), "manipulator"));
   auto commands = participant.MakeReader<tb::ManipulatorCommand>();
   auto tracking = participant.MakeReader<tb::TrackingPoints>();
   auto state_writer = participant.MakeWriter<tb::ManipulatorState>();

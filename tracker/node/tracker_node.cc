@@ -109,12 +109,7 @@ double Percentile(std::vector<double> values, double q) {
 TrackerNodeSummary RunTrackerNode(const TrackerNodeOptions& options) {
   const auto& config = options.config;
   FrameTracker frame_tracker(config);
-  gw::dds::ParticipantOptions po;
-  po.domain_id = static_cast<uint32_t>(config.dds().domain_id());
-  po.profile = config.dds().transport_profile();
-  po.profiles_file = config.dds().profiles_file();
-  po.name = "tracker";
-  gw::dds::Participant participant(po);
+  gw::dds::Participant participant(gw::dds::ParticipantOptionsFor(config.dds(), "tracker"));
   auto writer = participant.MakeWriter<gw::tb::v2::TrackingPoints>();
   const std::unique_ptr<FrameSource> source = OpenSource(participant, options);
   const bool live = config.source().kind() == gw::config::FrameSourceConfig::TOPIC;
