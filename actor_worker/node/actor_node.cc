@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "actor_worker/task/episode_runner.h"
+#include "deploy/runtime/sample_stats.h"
 #include "idl/config/config_loader.h"
 #include "idl/config/task_fingerprint.h"
 #include "idl/dds/participant.h"
@@ -181,15 +182,11 @@ void ActorNode::TakeWeights() {
 
 void ActorNode::LogDelivery() {
   if (delivery_ms_.empty()) return;
-  std::sort(delivery_ms_.begin(), delivery_ms_.end());
-  const auto at = [&](double q) {
-    return delivery_ms_[std::min(
-        delivery_ms_.size() - 1,
-        static_cast<size_t>(q * static_cast<double>(delivery_ms_.size())))];
-  };
+  using gw::deploy::Quantile;
   spdlog::info(
       "policy weights delivery over {} versions: p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms",
-      delivery_ms_.size(), at(0.5), at(0.99), delivery_ms_.back());
+      delivery_ms_.size(), Quantile(delivery_ms_, 0.5), Quantile(delivery_ms_, 0.99),
+      Quantile(delivery_ms_, 1.0));
   delivery_ms_.clear();
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <thread>
 
+#include "deploy/runtime/sample_stats.h"
 #include "idl/dds/participant.h"
 #include "manipulator_agent/backend/device_client.h"
 #include "manipulator_agent/backend/serial_port.h"
@@ -18,10 +19,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 namespace tb = gw::tb::v2;
-
-double EpochSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 std::unique_ptr<ByteLink> OpenLink(const gw::config::ManipulatorAgentConfig& config) {
   if (config.backend() == gw::config::ManipulatorAgentConfig::SERIAL)
@@ -151,7 +148,7 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
       next_state_s = std::max(next_state_s + config.state_period_s(), t - config.state_period_s());
       const DeviceReport report = client.report().value_or(DeviceReport{});
       state.last_command_seq(safety.last_executed_seq());
-      state.stamp_s(EpochSeconds());
+      state.stamp_s(gw::deploy::EpochSeconds());
       state.mode(ToMode(out.mode));
       state.homed(report.homed);
       state.estop_latched(safety.estop_latched());

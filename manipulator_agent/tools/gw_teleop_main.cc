@@ -18,6 +18,7 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/run_main.h"
+#include "deploy/runtime/sample_stats.h"
 #include "idl/dds/participant.h"
 #include "manipulator_agent/node/teleop_keys.h"
 
@@ -96,8 +97,7 @@ int main(int argc, char** argv) {
     auto send = [&](tb::CommandMode mode, double v = 0, double w = 0) {
       tb::ManipulatorCommand c;
       c.seq(++seq);
-      c.stamp_s(std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-                    .count());
+      c.stamp_s(gw::deploy::EpochSeconds());
       c.mode(mode);
       c.translation_mm_s(static_cast<float>(v));
       c.rotation_rad_s(static_cast<float>(w));

@@ -33,6 +33,7 @@
 
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/run_main.h"
+#include "deploy/runtime/sample_stats.h"
 #include "idl/dds/participant.h"
 #include "manipulator_agent/device/device_firmware.h"
 #include "tests/support/child_process.h"
@@ -45,12 +46,6 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
-}
 
 // The device: firmware on the master side of a pseudo-terminal, on its own thread, recording
 // when each velocity and e-stop arrived and when the carriage last moved.
@@ -316,10 +311,11 @@ int main(int argc, char** argv) {
                   "\"watchdog_standstill_max_ms\": %.1f, "
                   "\"estop_trials\": %zu, \"estop_p50_ms\": %.2f, \"estop_p99_ms\": %.2f, "
                   "\"state_rate_hz\": %.1f}\n",
-                  written.size(), latency_ms.size(), Quantile(latency_ms, 0.5),
-                  Quantile(latency_ms, 0.99), Quantile(latency_ms, 1.0), trials, watchdog_within,
-                  watchdog_max_ms, standstill_max_ms, estop_ms.size(), Quantile(estop_ms, 0.5),
-                  Quantile(estop_ms, 0.99), count / 3.0);
+                  written.size(), latency_ms.size(), gw::deploy::Quantile(latency_ms, 0.5),
+                  gw::deploy::Quantile(latency_ms, 0.99), gw::deploy::Quantile(latency_ms, 1.0),
+                  trials, watchdog_within, watchdog_max_ms, standstill_max_ms, estop_ms.size(),
+                  gw::deploy::Quantile(estop_ms, 0.5), gw::deploy::Quantile(estop_ms, 0.99),
+                  count / 3.0);
     std::cout << json;
     return 0;
   });

@@ -20,6 +20,7 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/process_config.h"
 #include "deploy/runtime/run_main.h"
+#include "deploy/runtime/sample_stats.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
 #include "sim_core/anatomy/vessel_file.h"
@@ -39,12 +40,7 @@ using gw::tracker::Manoeuvre;
 struct Timing {
   std::vector<double> ms;
   void Merge(const Timing& other) { ms.insert(ms.end(), other.ms.begin(), other.ms.end()); }
-  double Quantile(double q) const {
-    if (ms.empty()) return 0;
-    std::vector<double> sorted(ms);
-    std::sort(sorted.begin(), sorted.end());
-    return sorted[std::min(sorted.size() - 1, static_cast<size_t>(q * sorted.size()))];
-  }
+  double Quantile(double q) const { return gw::deploy::Quantile(ms, q); }
   double FramesPerSecond() const {
     double total = 0;
     for (double m : ms) total += m;

@@ -17,6 +17,7 @@
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/process_config.h"
 #include "deploy/runtime/run_main.h"
+#include "deploy/runtime/sample_stats.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
 #include "idl/dds/participant.h"
@@ -29,16 +30,6 @@ namespace {
 
 namespace t = gw::testing;
 using Clock = std::chrono::steady_clock;
-
-double EpochSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<size_t>(q * values.size()))];
-}
 
 }  // namespace
 
@@ -101,7 +92,7 @@ int main(int argc, char** argv) {
       gw::tb::v2::FluoroFrame& frame = frames[k];
       std::this_thread::sleep_until(next);
       next += period;
-      frame.stamp_s(EpochSeconds());
+      frame.stamp_s(gw::deploy::EpochSeconds());
       writer.Write(frame);
       // Its answer, until the next frame is due (older answers are not waited for).
       while (Clock::now() < next) {
@@ -109,7 +100,7 @@ int main(int argc, char** argv) {
             std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now());
         auto points = reader.WaitTakeNext(std::max(left, std::chrono::milliseconds(1)));
         if (!points || points->frame_seq() != frame.frame_seq()) continue;
-        const double ms = 1000.0 * (EpochSeconds() - points->stamp_s());
+        const double ms = 1000.0 * (gw::deploy::EpochSeconds() - points->stamp_s());
         if (static_cast<int>(k) >= kWarmUp) {
           latency_ms.push_back(ms);
           ++answered;
@@ -119,7 +110,7 @@ int main(int argc, char** argv) {
       }
       if ((k + 1) % 50 == 0) {
         std::fprintf(stderr, "[tracker_latency_bench] %zu / %zu frames, p50 %.1f ms so far\n",
-                     k + 1, frames.size(), Quantile(latency_ms, 0.5));
+                     k + 1, frames.size(), gw::deploy::Quantile(latency_ms, 0.5));
       }
     }
     tracker.Signal(SIGTERM);
@@ -131,8 +122,9 @@ int main(int argc, char** argv) {
                   "\"tip_valid\": %d, \"latency_ms_p50\": %.2f, \"latency_ms_p90\": %.2f, "
                   "\"latency_ms_p99\": %.2f, \"latency_ms_max\": %.2f}\n",
                   cli.Get("transport").c_str(), carm.geometry().width_px, carm.geometry().height_px,
-                  rate_hz, measured, answered, valid, Quantile(latency_ms, 0.5),
-                  Quantile(latency_ms, 0.9), Quantile(latency_ms, 0.99), Quantile(latency_ms, 1.0));
+                  rate_hz, measured, answered, valid, gw::deploy::Quantile(latency_ms, 0.5),
+                  gw::deploy::Quantile(latency_ms, 0.9), gw::deploy::Quantile(latency_ms, 0.99),
+                  gw::deploy::Quantile(latency_ms, 1.0));
     std::cout << json;
     return 0;
   });

@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "deploy/runtime/sample_stats.h"
 #include "idl/dds/participant.h"
 #include "tracker/node/frame_tracker.h"
 #include "tracker/node/topic_frame_source.h"
@@ -16,10 +17,6 @@ namespace gw::tracker {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double EpochSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 std::unique_ptr<FrameSource> OpenSource(gw::dds::Participant& participant,
                                         const TrackerNodeOptions& options) {
@@ -97,13 +94,6 @@ class BadFrameLog {
   std::string last_reason_;
 };
 
-double Percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0;
-  const size_t k = std::min(values.size() - 1, static_cast<size_t>(q * values.size()));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
-  return values[k];
-}
-
 }  // namespace
 
 TrackerNodeSummary RunTrackerNode(const TrackerNodeOptions& options) {
@@ -153,7 +143,7 @@ TrackerNodeSummary RunTrackerNode(const TrackerNodeOptions& options) {
           start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                       static_cast<double>(frame->index) / config.source().frame_rate_hz())));
     }
-    if (!live) frame->stamp_s = EpochSeconds();
+    if (!live) frame->stamp_s = gw::deploy::EpochSeconds();
     const auto t0 = Clock::now();
     const TrackedFrame tracked = frame_tracker.Process(*frame);
     Fill(tracked, config.point_spacing_mm(), &sample);
@@ -174,7 +164,7 @@ TrackerNodeSummary RunTrackerNode(const TrackerNodeOptions& options) {
           (summary.frames - frames_at_report) /
               std::chrono::duration<double>(now - last_report).count(),
           100.0 * summary.tip_valid / summary.frames, summary.refused,
-          Percentile(ms_per_frame, 0.5), Percentile(ms_per_frame, 0.99));
+          gw::deploy::Quantile(ms_per_frame, 0.5), gw::deploy::Quantile(ms_per_frame, 0.99));
       ms_per_frame.clear();
       last_report = now;
       frames_at_report = summary.frames;
