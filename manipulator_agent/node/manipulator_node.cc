@@ -139,6 +139,7 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
       act = true;
     }
     while (auto points = tracking.TakeNext()) safety.OnTracking(points->tip_valid(), t);
+    if (safety.WatchdogDue(t)) act = true;
     if (options.local_estop_requested()) {
       safety.RequestEstop("local e-stop (SIGUSR1)", t);
       act = true;

@@ -132,6 +132,12 @@ class SafetySupervisor {
 
   // The device's set-point for the tick ending at now_s, after every rule.
   SafetyOutput Update(double now_s);
+  // True once the watchdog has expired and no Update has acted on it yet: a caller that ticks
+  // coarsely calls Update at once, so the stop starts at the timeout, not up to a tick later.
+  bool WatchdogDue(double now_s) const {
+    return have_command_ && !in_watchdog_stop_ &&
+           now_s - last_command_s_ > limits_.watchdog_timeout_s;
+  }
 
   const SafetyLimits& limits() const { return limits_; }
   const SafetyCounters& counters() const { return counters_; }

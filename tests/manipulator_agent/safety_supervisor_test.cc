@@ -233,6 +233,13 @@ TEST(SafetySupervisor, TheWatchdogStopsWithinItsTimeoutAndCommandsResume) {
   EXPECT_LE(stopped_at, timeout + 10.0 / 50 + 2 * kTick);
   EXPECT_EQ(rig.last().mode, SafetyMode::kWatchdogStop);
   EXPECT_EQ(rig.safety().counters().watchdog_stops, 1u);
+  // WatchdogDue tells a coarse ticker when to update: past the timeout, until acted on.
+  EXPECT_FALSE(rig.safety().WatchdogDue(rig.now()));  // already stopping
+  rig.Send(CommandKind::kVelocity, 4, 0);
+  const double sent = rig.now();
+  rig.Tick();  // moving again
+  EXPECT_FALSE(rig.safety().WatchdogDue(sent + timeout - 0.001));
+  EXPECT_TRUE(rig.safety().WatchdogDue(sent + timeout + 0.001));
   rig.Drive(0.3, CommandKind::kVelocity, 4, 0);
   EXPECT_NEAR(rig.last().translation_mm_s, 4, 1e-9);
   EXPECT_EQ(rig.last().mode, SafetyMode::kMoving);
