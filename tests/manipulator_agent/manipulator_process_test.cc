@@ -293,8 +293,11 @@ TEST_F(ManipulatorProcess, ADeviceThatAnswersGarbageIsAFault) {
   StartBoth({"--garbage-after-s", "5"});
   const tb::ManipulatorState s = HomeThenFault();
   EXPECT_EQ(s.translation_speed_mm_s(), 0);
-  // No STATUS decodes any more: the link timeout (0.1 s) fires before the retransmissions end.
-  EXPECT_NE(s.fault().find("no device status"), std::string::npos) << s.fault();
+  // No answer decodes any more: whichever notices first, the link timeout (no STATUS for
+  // 0.1 s) or the client (no ACK for 80 ms), the fault is the link's.
+  EXPECT_TRUE(s.fault().find("no device status") != std::string::npos ||
+              s.fault().find("device link lost") != std::string::npos)
+      << s.fault();
 }
 
 TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
