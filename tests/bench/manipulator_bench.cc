@@ -13,9 +13,17 @@
 //                          from 5 mm/s at 50 mm/s^2, 100 ms)
 //   estop_ms               COMMAND_ESTOP written -> the ESTOP frame decoded by the device
 //   state_rate_hz          ManipulatorState samples per second
+//   platform_wakeup_late_* how late a thread of this process, at a real-time priority above all
+//                          others here, woke from a 1 ms sleep during the latency series: the
+//                          machine's own stalls (a VM's host descheduling it), which no process on
+//                          it can be faster than
+//   command_to_device_outside_stalls_*  the same latency over the commands whose way to the
+//                          device overlapped no such stall (woken > 1 ms late): what the
+//                          manipulator adds on a machine that does not stall
 // Prints one JSON object; progress goes to stderr.
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <pty.h>
 #include <signal.h>
 #include <termios.h>
@@ -58,7 +66,14 @@ class EmulatedDevice {
     if (openpty(&master_, &slave_, name, &raw, nullptr) != 0) throw std::runtime_error("openpty");
     fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
     path_ = name;
-    thread_ = std::thread([this] { Loop(); });
+    thread_ = std::thread([this] {
+      // A device's firmware runs on its own microcontroller, never behind the host's processes:
+      // real-time priority where allowed stands for that.
+      sched_param param{};
+      param.sched_priority = 30;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+      Loop();
+    });
   }
   ~EmulatedDevice() {
     stop_ = true;
@@ -146,16 +161,63 @@ class EmulatedDevice {
   bool moving_ = false;
 };
 
+// The machine itself: a thread at a real-time priority above every thread of the manipulator
+// and the device, that sleeps 1 ms at a time and records how late it woke. A virtual machine's
+// vCPU can be descheduled by its host for milliseconds, and nothing running on it is faster than
+// that; a command whose way to the device overlaps such a stall is counted apart.
+class PlatformProbe {
+ public:
+  struct Stall {
+    Clock::time_point begin, end;
+  };
+  static constexpr double kStallLateMs = 1.0;  // woke more than 1 ms after its 1 ms sleep
+
+  PlatformProbe() {
+    thread_ = std::thread([this] {
+      sched_param param{};
+      param.sched_priority = 40;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+      while (!stop_) {
+        const auto before = Clock::now();
+        std::this_thread::sleep_for(1ms);
+        const auto after = Clock::now();
+        late_ms_.push_back(Ms(after - before) - 1.0);
+        if (late_ms_.back() > kStallLateMs) stalls_.push_back({before, after});
+      }
+    });
+  }
+  ~PlatformProbe() { Stop(); }
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  // After Stop().
+  const std::vector<double>& late_ms() const { return late_ms_; }
+  bool StalledDuring(Clock::time_point begin, Clock::time_point end) const {
+    for (const Stall& s : stalls_)
+      if (s.begin < end && s.end > begin) return true;
+    return false;
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<double> late_ms_;
+  std::vector<Stall> stalls_;
+  std::thread thread_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("manipulator_bench",
                               "The manipulator's command latency, watchdog and e-stop timing.");
   cli.AddFlag("domain", "N", "DDS domain id", "79");
+  cli.AddFlag("commands", "N", "velocity commands in the latency series (25 per second)", "1000");
   cli.AddFlag("trials", "N", "watchdog trials", "100");
   cli.AddFlag("estop-trials", "N", "e-stop trials", "30");
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     const int domain = static_cast<int>(cli.GetInt("domain", 0, gw::dds::kMaxDomainId));
+    const int commands = static_cast<int>(cli.GetInt("commands", 1, 100000));
     const int trials = static_cast<int>(cli.GetInt("trials", 1, 10000));
     const int estop_trials = static_cast<int>(cli.GetInt("estop-trials", 1, 10000));
     EmulatedDevice device;
@@ -182,8 +244,11 @@ int main(int argc, char** argv) {
       c.mode(mode);
       c.source(source);
       c.translation_mm_s(v);
+      // Before the write: delivery can finish before Write() returns, so a stamp taken after it
+      // would miss the frame that answers this command.
+      const auto at = Clock::now();
       w.Write(c);
-      return Clock::now();
+      return at;
     };
     tb::TrackingPoints valid;
     valid.tip_valid(true);
@@ -222,17 +287,20 @@ int main(int argc, char** argv) {
     // At 1 mm/s first: the ramp from standstill takes 20 ms, and is not what is measured.
     for_a_while(0.5, 40ms,
                 [&] { send(policy, &policy_seq, tb::COMMAND_VELOCITY, "policy", value); });
-    for_a_while(8.0, 40ms, [&] {
+    PlatformProbe probe;
+    for_a_while(commands * 0.04, 40ms, [&] {
       value += 0.001f;
       written.push_back({value, send(policy, &policy_seq, tb::COMMAND_VELOCITY, "policy", value)});
     });
-    std::vector<double> latency_ms;
+    probe.Stop();
+    std::vector<double> latency_ms, latency_quiet_ms;
     const auto received = device.velocities();
     float previous = 1.0f;
     for (const auto& [v, at] : written) {
       for (const auto& r : received) {
         if (r.at >= at && r.value > previous) {
           latency_ms.push_back(Ms(r.at - at));
+          if (!probe.StalledDuring(at, r.at)) latency_quiet_ms.push_back(latency_ms.back());
           break;
         }
       }
@@ -301,7 +369,7 @@ int main(int argc, char** argv) {
     }
     manipulator.Signal(SIGTERM);
     manipulator.WaitExit(10s);
-    char json[768];
+    char json[1280];
     std::snprintf(json, sizeof json,
                   "{\"benchmark\": \"manipulator_bench\", \"backend\": \"serial (pty)\", "
                   "\"commands\": %zu, \"matched\": %zu, \"command_to_device_p50_ms\": %.2f, "
@@ -310,12 +378,18 @@ int main(int argc, char** argv) {
                   "\"watchdog_stop_max_ms\": %.1f, \"watchdog_bound_ms\": 266.7, "
                   "\"watchdog_standstill_max_ms\": %.1f, "
                   "\"estop_trials\": %zu, \"estop_p50_ms\": %.2f, \"estop_p99_ms\": %.2f, "
-                  "\"state_rate_hz\": %.1f}\n",
+                  "\"state_rate_hz\": %.1f, \"platform_wakeup_late_p99_ms\": %.2f, "
+                  "\"platform_wakeup_late_max_ms\": %.2f, \"commands_outside_platform_stalls\": "
+                  "%zu, \"command_to_device_outside_stalls_p99_ms\": %.2f, "
+                  "\"command_to_device_outside_stalls_max_ms\": %.2f}\n",
                   written.size(), latency_ms.size(), gw::deploy::Quantile(latency_ms, 0.5),
                   gw::deploy::Quantile(latency_ms, 0.99), gw::deploy::Quantile(latency_ms, 1.0),
                   trials, watchdog_within, watchdog_max_ms, standstill_max_ms, estop_ms.size(),
                   gw::deploy::Quantile(estop_ms, 0.5), gw::deploy::Quantile(estop_ms, 0.99),
-                  count / 3.0);
+                  count / 3.0, gw::deploy::Quantile(probe.late_ms(), 0.99),
+                  gw::deploy::Quantile(probe.late_ms(), 1.0), latency_quiet_ms.size(),
+                  gw::deploy::Quantile(latency_quiet_ms, 0.99),
+                  gw::deploy::Quantile(latency_quiet_ms, 1.0));
     std::cout << json;
     return 0;
   });
