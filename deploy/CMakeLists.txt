@@ -10,6 +10,7 @@ add_library(runtime STATIC
   runtime/logging.cc
   runtime/run_main.cc
   runtime/process_config.cc
+  runtime/realtime_scheduling.cc
   runtime/shutdown_signal.cc)
 target_include_directories(runtime PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(runtime

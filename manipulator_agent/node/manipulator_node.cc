@@ -6,6 +6,7 @@
 #include <memory>
 #include <thread>
 
+#include "deploy/runtime/realtime_scheduling.h"
 #include "deploy/runtime/sample_stats.h"
 #include "idl/dds/participant.h"
 #include "manipulator_agent/backend/device_client.h"
@@ -82,6 +83,12 @@ tb::ManipulatorMode ToMode(SafetyMode mode) {
 
 void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   const auto& config = options.config;
+  // Before the participant: its threads inherit the scheduling policy from this one.
+  const gw::deploy::RealtimeResult realtime =
+      gw::deploy::RequestRealtimeScheduling(config.realtime_priority());
+  if (!realtime.refused.empty())
+    spdlog::warn("real-time scheduling refused ({}); running under the normal scheduler",
+                 realtime.refused);
   gw::dds::Participant participant(gw::dds::ParticipantOptionsFor(config.dds(), "manipulator"));
   auto commands = participant.MakeReader<tb::ManipulatorCommand>();
   auto tracking = participant.MakeReader<tb::TrackingPoints>();
@@ -101,10 +108,14 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   client.Start(now_ms());
   spdlog::info(
       "manipulator on {}: limits {} mm/s, {} rad/s, {} mm/s^2, travel {}..{} mm, "
-      "watchdog {} s; publishing gw/tb/ManipulatorState every {} s on domain {}",
+      "watchdog {} s; SCHED_FIFO {}, memory {}; publishing gw/tb/ManipulatorState every {} s "
+      "on domain {}",
       link->Describe(), limits.max_translation_speed_mm_s, limits.max_rotation_speed_rad_s,
       limits.max_translation_acceleration_mm_s2, limits.min_travel_mm, limits.max_travel_mm,
-      limits.watchdog_timeout_s, config.state_period_s(), participant.domain_id());
+      limits.watchdog_timeout_s,
+      realtime.scheduled ? std::to_string(config.realtime_priority()) : std::string("off"),
+      realtime.memory_locked ? "locked" : "not locked", config.state_period_s(),
+      participant.domain_id());
 
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(config.control_period_s()));
@@ -115,9 +126,11 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   SafetyOutput out;
   tb::ManipulatorState state;
   while (!options.stop_requested()) {
-    // Wake at least every millisecond: a command is acted on when it arrives, not at the next
-    // tick (the command-to-device latency is one of the safety layer's figures).
-    client.Poll(now_ms(), 1);
+    // Wait on the commands, at most a millisecond: a command is acted on when it arrives, not at
+    // the next tick (the command-to-device latency is one of the safety layer's figures); the
+    // device's frames, which come every few tens of milliseconds, are read without waiting.
+    const bool command_signalled = commands.WaitForData(std::chrono::milliseconds(1));
+    client.Poll(now_ms(), 0);
     const double t = now_s();
     bool act = Clock::now() >= next_tick;
     if (client.report() && client.report_ms() != last_report_ms) {
@@ -129,7 +142,9 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
       safety.OnLinkLost(client.lost_reason(), t);
       act = true;
     }
+    bool command_taken = false;
     while (auto sample = commands.TakeNext()) {
+      command_taken = true;
       Command command = ToCommand(*sample);
       if (command.seq == 1) safety.OnWriterChanged(command.source);
       if (!safety.OnCommand(command, t)) {
@@ -144,6 +159,19 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
       safety.RequestEstop("local e-stop (SIGUSR1)", t);
       act = true;
     }
+    if (act) {
+      if (Clock::now() >= next_tick) {
+        next_tick += period;
+        if (next_tick < Clock::now()) next_tick = Clock::now() + period;
+      }
+      out = safety.Update(t);
+      client.Command(out.action, out.translation_mm_s, out.rotation_rad_s, now_ms());
+    }
+    // A reader that signals data it then does not hand out (a sample of a writer without
+    // ownership, one past its lifespan) must not turn the wait into a spin at real-time priority.
+    if (command_signalled && !command_taken)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    // After the device's set-point, so that publishing never delays a command.
     if (t >= next_state_s) {
       // On the period's grid, so that a late loop does not stretch the period.
       next_state_s = std::max(next_state_s + config.state_period_s(), t - config.state_period_s());
@@ -165,13 +193,6 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
       state.refused_commands(c.stale + c.not_in_control + c.refused);
       state_writer.Write(state);
     }
-    if (!act) continue;
-    if (Clock::now() >= next_tick) {
-      next_tick += period;
-      if (next_tick < Clock::now()) next_tick = Clock::now() + period;
-    }
-    out = safety.Update(t);
-    client.Command(out.action, out.translation_mm_s, out.rotation_rad_s, now_ms());
   }
   // Leave the wire standing.
   client.Command(DeviceAction::kStop, 0, 0, now_ms());

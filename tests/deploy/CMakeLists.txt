@@ -3,3 +3,4 @@ gwnav_test(shutdown_signal_test unit SOURCES shutdown_signal_test.cc LIBS runtim
 gwnav_test(logging_test unit SOURCES logging_test.cc LIBS runtime)
 gwnav_test(crc32_test unit SOURCES crc32_test.cc LIBS runtime)
 gwnav_test(run_main_test unit SOURCES run_main_test.cc LIBS runtime)
+gwnav_test(realtime_scheduling_test unit SOURCES realtime_scheduling_test.cc LIBS runtime)
