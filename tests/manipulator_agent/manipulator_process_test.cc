@@ -171,13 +171,13 @@ void ManipulatorProcess::HomeMoveAndStop() {
   EXPECT_NEAR(s.translation_speed_mm_s(), 5, 0.01);
   EXPECT_GT(s.inserted_mm(), 2);  // from -2 mm, 1 s at 5 mm/s after a 0.1 s ramp
   EXPECT_EQ(s.last_command_seq(), policy_seq_);
-  // The commands stop: the device stands within the watchdog (0.25 s) plus the deceleration
+  // The commands stop: the device stands within the watchdog (0.2 s) plus the deceleration
   // (5 mm/s at 50 mm/s^2: 0.1 s), plus a state period and the device's status period.
   const double stopped = Until(2.0, [](const tb::ManipulatorState& st) {
     return st.translation_speed_mm_s() == 0 && st.rotation_speed_rad_s() == 0;
   });
-  EXPECT_GT(stopped, 0.25);
-  EXPECT_LT(stopped, 0.25 + 0.1 + 0.05);
+  EXPECT_GT(stopped, 0.2);
+  EXPECT_LT(stopped, 0.2 + 0.1 + 0.05);
   s = Watch(0.2);
   EXPECT_EQ(s.mode(), tb::MANIPULATOR_WATCHDOG_STOP);
   manipulator_->Signal(SIGTERM);
@@ -258,7 +258,7 @@ TEST_F(ManipulatorProcess, AKilledPolicyProcessEndsInAStop) {
     return st.translation_speed_mm_s() == 0 && st.rotation_speed_rad_s() == 0;
   });
   EXPECT_GT(stopped, 0.0) << manipulator_->Output();
-  EXPECT_LT(stopped, 0.25 + 0.1 + 0.05);  // watchdog + deceleration from 5 mm/s + reporting
+  EXPECT_LT(stopped, 0.2 + 0.1 + 0.05);  // watchdog + deceleration from 5 mm/s + reporting
   EXPECT_EQ(Watch(0.1).mode(), tb::MANIPULATOR_WATCHDOG_STOP);
 }
 

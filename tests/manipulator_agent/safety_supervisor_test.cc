@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kTick = 0.01;
 
-// The default config's limits: 10 mm/s, 6.28 rad/s, 50 mm/s^2, 30 rad/s^2, 0..300 mm, 0.25 s.
+// The default config's limits: 10 mm/s, 6.28 rad/s, 50 mm/s^2, 30 rad/s^2, 0..300 mm, 0.2 s.
 SafetyLimits DefaultLimits() {
   gw::config::ManipulatorAgentConfig config;
   gw::config::LoadConfigFile(
@@ -213,10 +213,10 @@ TEST(SafetySupervisor, TheWatchdogStopsWithinItsTimeoutAndCommandsResume) {
   rig.Drive(0.49, CommandKind::kVelocity, 10, 3);
   rig.Send(CommandKind::kVelocity, 10, 3);
   const double last_command_s = rig.now();
-  // Still following until the timeout (0.25 s), then decelerating at 50 mm/s^2: 10 mm/s stops
-  // in 0.2 s, so the set-point is zero 0.45 s after the last command.
+  // Still following until the timeout (0.2 s), then decelerating at 50 mm/s^2: 10 mm/s stops
+  // in 0.2 s, so the set-point is zero 0.4 s after the last command.
   const double timeout = rig.safety().limits().watchdog_timeout_s;
-  ASSERT_EQ(timeout, 0.25);
+  ASSERT_EQ(timeout, 0.2);
   double stop_started = -1, stopped_at = -1;
   for (int k = 0; k < 100; ++k) {
     rig.Tick();
@@ -406,7 +406,7 @@ TEST(SafetySupervisor, OlderOrRepeatedSequenceNumbersAreIgnored) {
   c.seq = 99;
   EXPECT_FALSE(rig.safety().OnCommand(c, rig.now()));  // an older one
   EXPECT_EQ(rig.safety().counters().stale, 2u);
-  rig.Run(0.2);  // within the watchdog
+  rig.Run(0.15);  // within the watchdog
   EXPECT_NEAR(rig.last().translation_mm_s, 4, 1e-9);
   // A restarted writer counts from the start again once its change was seen.
   rig.safety().OnWriterChanged(CommandSource::kPolicy);
