@@ -72,6 +72,10 @@ MotionState RampMotionModel::State() const {
   m.at_min_switch = x_ <= s_.travel_min_mm;
   m.at_max_switch = x_ >= s_.travel_max_mm;
   m.wire_inserted_mm = x_ + wire_offset_ - encoder_zero_;
+  m.force_valid = s_.force_sensor;
+  if (m.force_valid)
+    m.base_force_n =
+        s_.obstacle_stiffness_n_per_mm * std::max(0.0, x_ + wire_offset_ - s_.obstacle_at_mm);
   return m;
 }
 

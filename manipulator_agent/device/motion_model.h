@@ -49,6 +49,12 @@ struct RampMotionSettings {
   double homing_speed_mm_s = 15;
   double home_offset_mm = 2;
   double start_inserted_mm = 12;  // where the carriage is at power-up (unknown to the host)
+  // A base force sensor, and an obstacle the wire's tip meets once the wire is past
+  // obstacle_at_mm (in the switches' frame): the force grows as a spring, stiffness times the
+  // depth (the kinematic model does not slow down for it; the host's force limit must).
+  bool force_sensor = false;
+  double obstacle_at_mm = 1e9;  // none
+  double obstacle_stiffness_n_per_mm = 0.1;
 };
 
 class RampMotionModel : public MotionModel {

@@ -21,6 +21,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace tb = gw::tb::v2;
 
+// How often a lost device is looked for again.
+constexpr double kReconnectPeriodS = 0.5;
+
 std::unique_ptr<ByteLink> OpenLink(const gw::config::ManipulatorAgentConfig& config) {
   if (config.backend() == gw::config::ManipulatorAgentConfig::SERIAL)
     return std::make_unique<SerialPort>(config.serial_device(), config.baud_rate());
@@ -99,13 +102,13 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   auto now_ms = [&] { return static_cast<int64_t>(now_s() * 1000.0); };
   const SafetyLimits limits = SafetyLimitsFromConfig(config);
   SafetySupervisor safety(limits, now_s());
-  const std::unique_ptr<ByteLink> link = OpenLink(config);
+  std::unique_ptr<ByteLink> link = OpenLink(config);
   DeviceClientSettings client_settings;
   client_settings.device_watchdog_ms =
       static_cast<uint16_t>(std::lround(config.device_watchdog_s() * 1000));
   client_settings.keepalive_ms = std::max<int64_t>(1, client_settings.device_watchdog_ms / 5);
-  DeviceClient client(*link, client_settings);
-  client.Start(now_ms());
+  auto client = std::make_unique<DeviceClient>(*link, client_settings);
+  client->Start(now_ms());
   spdlog::info(
       "manipulator on {}: limits {} mm/s, {} rad/s, {} mm/s^2, travel {}..{} mm, "
       "watchdog {} s; SCHED_FIFO {}, memory {}; publishing gw/tb/ManipulatorState every {} s "
@@ -123,6 +126,8 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   double next_state_s = 0;
   int64_t last_report_ms = -1;
   bool link_reported_lost = false;
+  double next_reconnect_s = 0;
+  int reopened_since_report = 0;
   SafetyOutput out;
   tb::ManipulatorState state;
   while (!options.stop_requested()) {
@@ -130,17 +135,40 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
     // the next tick (the command-to-device latency is one of the safety layer's figures); the
     // device's frames, which come every few tens of milliseconds, are read without waiting.
     const bool command_signalled = commands.WaitForData(std::chrono::milliseconds(1));
-    client.Poll(now_ms(), 0);
+    client->Poll(now_ms(), 0);
     const double t = now_s();
     bool act = Clock::now() >= next_tick;
-    if (client.report() && client.report_ms() != last_report_ms) {
-      last_report_ms = client.report_ms();
-      safety.OnDeviceReport(*client.report(), t);
+    if (client->report() && client->report_ms() != last_report_ms) {
+      last_report_ms = client->report_ms();
+      safety.OnDeviceReport(*client->report(), t);
+      reopened_since_report = 0;
     }
-    if (client.link_lost() && !link_reported_lost) {
+    if (client->link_lost() && !link_reported_lost) {
       link_reported_lost = true;
-      safety.OnLinkLost(client.lost_reason(), t);
+      safety.OnLinkLost(client->lost_reason(), t);
       act = true;
+      next_reconnect_s = t + kReconnectPeriodS;
+    }
+    // A lost device is looked for again (the port reopened, the handshake redone); once it
+    // reports, the link is up, and the fault stays latched until an operator re-arms.
+    if (link_reported_lost && t >= next_reconnect_s) {
+      next_reconnect_s = t + kReconnectPeriodS;
+      try {
+        client.reset();
+        link = OpenLink(config);
+        client = std::make_unique<DeviceClient>(*link, client_settings);
+        client->Start(now_ms());
+        link_reported_lost = false;
+        last_report_ms = -1;
+        // Once per outage: a port that opens but stays silent is reopened every period.
+        if (reopened_since_report++ == 0)
+          spdlog::warn(
+              "device link reopened on {}; waiting for its status, then an operator's "
+              "COMMAND_HOME re-arms",
+              link->Describe());
+      } catch (const LinkError& e) {
+        spdlog::debug("device still gone: {}", e.what());
+      }
     }
     bool command_taken = false;
     while (auto sample = commands.TakeNext()) {
@@ -165,7 +193,7 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
         if (next_tick < Clock::now()) next_tick = Clock::now() + period;
       }
       out = safety.Update(t);
-      client.Command(out.action, out.translation_mm_s, out.rotation_rad_s, now_ms());
+      client->Command(out.action, out.translation_mm_s, out.rotation_rad_s, now_ms());
     }
     // A reader that signals data it then does not hand out (a sample of a writer without
     // ownership, one past its lifespan) must not turn the wait into a spin at real-time priority.
@@ -175,7 +203,7 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
     if (t >= next_state_s) {
       // On the period's grid, so that a late loop does not stretch the period.
       next_state_s = std::max(next_state_s + config.state_period_s(), t - config.state_period_s());
-      const DeviceReport report = client.report().value_or(DeviceReport{});
+      const DeviceReport report = client->report().value_or(DeviceReport{});
       state.last_command_seq(safety.last_executed_seq());
       state.stamp_s(gw::deploy::EpochSeconds());
       state.mode(ToMode(out.mode));
@@ -195,8 +223,8 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
     }
   }
   // Leave the wire standing.
-  client.Command(DeviceAction::kStop, 0, 0, now_ms());
-  client.Poll(now_ms(), 20);
+  client->Command(DeviceAction::kStop, 0, 0, now_ms());
+  client->Poll(now_ms(), 20);
   spdlog::info(
       "manipulator stopped ({} commands, {} clamped, {} watchdog stops, {} faults, {} "
       "e-stops)",

@@ -296,7 +296,11 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
   }
   if (awaiting_device_reset_)
     return stopped(SafetyMode::kIdle, DeviceAction::kStop, "waiting for the device's e-stop reset");
-  if (!fault_.empty()) return stopped(SafetyMode::kFault, DeviceAction::kStop, fault_);
+  // The reason tells the operator whether re-arming can work yet.
+  if (!fault_.empty())
+    return stopped(SafetyMode::kFault, DeviceAction::kStop,
+                   fault_ + (link_up_ ? "; the device reports: an operator's COMMAND_HOME re-arms"
+                                      : "; waiting for the device"));
   // 3. Homing.
   if (home_to_send_) {
     home_to_send_ = false;

@@ -3,9 +3,9 @@
 // ("device on /dev/pts/N") and writes it to --path-file; gw-manipulator --serial-device PATH
 // talks to it as to a USB-serial device.
 //
-//   gw-device-emu [--path-file F] [--seconds S] [--backlash-mm B] [--watchdog-ms W]
+//   gw-device-emu [--path-file F] [--link PATH] [--seconds S] [--backlash-mm B] [--watchdog-ms W]
 //                 [--silent-after-s S] [--garbage-after-s S] [--close-after-s S]
-//                 [--fault-after-s S] [--force-sensor]
+//                 [--fault-after-s S] [--force-sensor] [--obstacle-at-mm MM]
 // The fault options make it stop answering, answer garbage, close the terminal (the port
 // disappears) or report an encoder fault after S seconds, to test the host. Ends after
 // --seconds (default: never) or on SIGINT / SIGTERM; exit 0.
@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-device-emu",
                               "A wire manipulator on a pseudo-terminal (the device protocol).");
   cli.AddFlag("path-file", "FILE", "write the terminal's path here");
+  cli.AddFlag("link", "PATH",
+              "a symbolic link at PATH to the terminal, replaced atomically: a stable port name "
+              "for a device that is restarted (as /dev/ttyUSB0 stays when a cable is replugged)");
   cli.AddFlag("seconds", "S", "end after S seconds");
   cli.AddFlag("backlash-mm", "MM", "backlash between carriage and wire", "0");
   cli.AddFlag("watchdog-ms", "MS", "the device watchdog until the host sets it", "250");
@@ -46,7 +49,10 @@ int main(int argc, char** argv) {
   cli.AddFlag("garbage-after-s", "S", "answer garbage after S seconds");
   cli.AddFlag("close-after-s", "S", "close the terminal after S seconds (the port disappears)");
   cli.AddFlag("fault-after-s", "S", "report an encoder fault after S seconds");
-  cli.AddSwitch("force-sensor", "report a base force (always 0 N)");
+  cli.AddSwitch("force-sensor", "report the base force");
+  cli.AddFlag("obstacle-at-mm", "MM",
+              "an obstacle the wire meets past MM from the min switch: the base force grows "
+              "0.1 N per mm beyond it (with --force-sensor)");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-device-emu", -1, cli.Get("log-level"));
@@ -64,11 +70,21 @@ int main(int argc, char** argv) {
       std::ofstream(tmp) << name << "\n";
       std::rename(tmp.c_str(), cli.Get("path-file").c_str());
     }
+    if (cli.IsSet("link")) {
+      const std::string tmp = cli.Get("link") + ".tmp";
+      std::remove(tmp.c_str());
+      if (::symlink(name, tmp.c_str()) != 0 ||
+          std::rename(tmp.c_str(), cli.Get("link").c_str()) != 0)
+        throw std::runtime_error("cannot link " + cli.Get("link") + " to " + name + ": " +
+                                 std::strerror(errno));
+    }
     gw::manipulator::RampMotionSettings motion;
     motion.backlash_mm = cli.GetDouble("backlash-mm");
     gw::manipulator::FirmwareSettings settings;
     settings.watchdog_ms = static_cast<uint16_t>(cli.GetInt("watchdog-ms", 20, 2000));
     settings.force_sensor = cli.GetSwitch("force-sensor");
+    motion.force_sensor = settings.force_sensor;
+    if (cli.IsSet("obstacle-at-mm")) motion.obstacle_at_mm = cli.GetDouble("obstacle-at-mm");
     const auto start = std::chrono::steady_clock::now();
     auto now_ms = [&] {
       return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -108,6 +124,13 @@ int main(int argc, char** argv) {
     }
     ::close(slave);
     ::close(master);
+    // The link goes with the terminal, unless a newer emulator already replaced it.
+    if (cli.IsSet("link")) {
+      char target[256] = {0};
+      if (::readlink(cli.Get("link").c_str(), target, sizeof target - 1) > 0 &&
+          std::string(target) == name)
+        std::remove(cli.Get("link").c_str());
+    }
     spdlog::info("device off ({} frames, {} velocities, {} watchdog stops, {} e-stops)",
                  firmware.counters().frames, firmware.counters().velocities,
                  firmware.counters().watchdog_stops, firmware.counters().estops);

@@ -49,8 +49,10 @@ class ManipulatorProcess : public ::testing::Test {
         states_(participant_.MakeReader<tb::ManipulatorState>()) {}
 
   // The emulator on a pseudo-terminal and gw-manipulator on it; or, with `simulated`, only
-  // gw-manipulator with its in-process device.
-  void StartBoth(const std::vector<std::string>& emulator_flags = {}, bool simulated = false) {
+  // gw-manipulator with its in-process device. With `linked`, the manipulator's port is a
+  // symbolic link the emulator keeps at port() (a stable name, as /dev/ttyUSB0).
+  void StartBoth(const std::vector<std::string>& emulator_flags = {}, bool simulated = false,
+                 bool linked = false) {
     dir_ = t::MakeTempDir("manipulator_process");
     std::vector<std::string> manipulator = {Bin("gw-manipulator"), "--domain",
                                             std::to_string(t::TestDomain())};
@@ -60,10 +62,21 @@ class ManipulatorProcess : public ::testing::Test {
       std::vector<std::string> emu = {Bin("gw-device-emu"), "--path-file", dir_ + "/pty",
                                       "--seconds", "90"};
       emu.insert(emu.end(), emulator_flags.begin(), emulator_flags.end());
+      if (linked) emu.insert(emu.end(), {"--link", port()});
       emulator_ = std::make_unique<t::ChildProcess>(emu, dir_ + "/emu.log");
       const std::string pty = WaitForPath(dir_ + "/pty");
       ASSERT_FALSE(pty.empty()) << emulator_->Output();
-      manipulator.insert(manipulator.end(), {"--serial-device", pty});
+      manipulator.insert(manipulator.end(), {"--serial-device", linked ? port() : pty});
+    }
+    if (!config_edit_.first.empty()) {
+      // The default config with one line changed.
+      std::ifstream in(t::ExecutableDir() + "/../share/gwnav/config/manipulator_agent.pbtxt");
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const size_t at = text.find(config_edit_.first);
+      ASSERT_NE(at, std::string::npos) << config_edit_.first;
+      text.replace(at, config_edit_.first.size(), config_edit_.second);
+      std::ofstream(dir_ + "/manipulator_agent.pbtxt") << text;
+      manipulator.insert(manipulator.end(), {"--config", dir_ + "/manipulator_agent.pbtxt"});
     }
     manipulator_ = std::make_unique<t::ChildProcess>(manipulator, dir_ + "/manipulator.log");
     // The previous test's processes may still count as matched (until their lease ends): wait
@@ -75,6 +88,8 @@ class ManipulatorProcess : public ::testing::Test {
     ASSERT_TRUE(operator_.WaitForMatchedReaders(1, 20s));
     std::this_thread::sleep_for(300ms);
   }
+
+  std::string port() const { return dir_ + "/port"; }
 
   void Send(gw::dds::Writer<tb::ManipulatorCommand>& writer, uint64_t* seq, tb::CommandMode mode,
             const std::string& source, float v = 0, float w = 0) {
@@ -141,6 +156,7 @@ class ManipulatorProcess : public ::testing::Test {
   gw::dds::Writer<tb::TrackingPoints> tracking_;
   gw::dds::Reader<tb::ManipulatorState> states_;
   bool send_tracking_ = true, tip_valid_ = true;
+  std::pair<std::string, std::string> config_edit_;  // a line of the default config, replaced
   std::string dir_;
   std::unique_ptr<t::ChildProcess> emulator_, manipulator_;
   uint64_t policy_seq_ = 0, operator_seq_ = 0;
@@ -300,11 +316,80 @@ TEST_F(ManipulatorProcess, ADeviceThatAnswersGarbageIsAFault) {
       << s.fault();
 }
 
+// The port disappears (the emulator closes its terminal): FAULT. A device on the same port name
+// again (a replugged cable: the emulator restarted behind the same link) is found again by
+// itself, but the fault holds, and the policy cannot re-arm it: only an operator's HOME does,
+// and the policy moves the wire only after the operator gives control back.
 TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
-  StartBoth({"--close-after-s", "6"});
+  StartBoth({"--close-after-s", "6"}, false, true);
   const tb::ManipulatorState s = HomeThenFault();
   EXPECT_NE(s.fault().find("link lost"), std::string::npos) << s.fault();
+  EXPECT_NE(s.reason().find("waiting for the device"), std::string::npos) << s.reason();
   EXPECT_EQ(emulator_->WaitExit(10s), 0);
+
+  t::ChildProcess replugged({Bin("gw-device-emu"), "--link", port(), "--seconds", "60"},
+                            dir_ + "/emu2.log");
+  ASSERT_GE(Until(5.0,
+                  [](const tb::ManipulatorState& st) {
+                    return st.reason().find("COMMAND_HOME re-arms") != std::string::npos;
+                  }),
+            0)
+      << manipulator_->Output();
+  // Back, but still FAULT: the policy's commands move nothing and its HOME re-arms nothing.
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  tb::ManipulatorState back =
+      Watch(1.0, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  EXPECT_EQ(back.mode(), tb::MANIPULATOR_FAULT) << back.reason();
+  EXPECT_EQ(back.translation_speed_mm_s(), 0);
+  EXPECT_FALSE(back.homed());  // a restarted device has lost its home
+  // The operator re-arms: homing, then the operator's own jog moves the wire.
+  Send(operator_, &operator_seq_, tb::COMMAND_HOME, "teleop");
+  EXPECT_GE(Until(5.0, [](const tb::ManipulatorState& st) { return st.homed(); }), 0)
+      << manipulator_->Output();
+  back = Watch(0.5, [&] { Send(operator_, &operator_seq_, tb::COMMAND_VELOCITY, "teleop", 3); });
+  EXPECT_EQ(back.mode(), tb::MANIPULATOR_MOVING) << back.reason() << "\n" << manipulator_->Output();
+  EXPECT_NEAR(back.translation_speed_mm_s(), 3, 0.01);
+  EXPECT_TRUE(back.fault().empty()) << back.fault();
+  back = Watch(0.3, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  EXPECT_NE(back.translation_speed_mm_s(), 5);  // the operator holds control
+  // Given back: the policy's samples reach the agent again once the operator's writer, the
+  // owner, has missed its deadline (267 ms), and then ramp up.
+  Send(operator_, &operator_seq_, tb::COMMAND_RELEASE, "teleop");
+  const double policy_again = Until(3.0, [&](const tb::ManipulatorState& st) {
+    Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5);
+    Track();
+    return std::abs(st.translation_speed_mm_s() - 5) < 0.01;
+  });
+  EXPECT_GE(policy_again, 0) << manipulator_->Output();
+  replugged.Signal(SIGTERM);
+  EXPECT_EQ(replugged.WaitExit(10s), 0);
+}
+
+// The device measures the force at the wire's base: the wire meets an obstacle 10 mm past the
+// switch and the force grows 0.1 N/mm; above the limit (0.5 N, at about 15 mm) the agent latches
+// a FAULT and the wire stops, however the policy goes on commanding.
+TEST_F(ManipulatorProcess, ABaseForceAboveTheLimitIsAFault) {
+  config_edit_ = {"max_base_force_n: 0 ", "max_base_force_n: 0.5 "};
+  StartBoth({"--force-sensor", "--obstacle-at-mm", "10"});
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed()) << manipulator_->Output();
+  tb::ManipulatorState moving;
+  const double faulted = Until(8.0, [&](const tb::ManipulatorState& st) {
+    Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5);
+    Track();
+    if (st.mode() != tb::MANIPULATOR_FAULT) moving = st;
+    return st.mode() == tb::MANIPULATOR_FAULT;
+  });
+  ASSERT_GE(faulted, 0) << manipulator_->Output();
+  // Not before the force reached the limit, 5 mm past the obstacle (the encoder's zero is where
+  // the obstacle's distance counts from), and within a state period (0.1 mm) of it.
+  EXPECT_GT(moving.inserted_mm(), 14.6);
+  EXPECT_LT(moving.inserted_mm(), 15.05);
+  const tb::ManipulatorState s =
+      Watch(0.5, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 5); });
+  EXPECT_EQ(s.mode(), tb::MANIPULATOR_FAULT);
+  EXPECT_NE(s.fault().find("base force"), std::string::npos) << s.fault();
+  EXPECT_EQ(s.translation_speed_mm_s(), 0);
 }
 
 }  // namespace
