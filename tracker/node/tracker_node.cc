@@ -115,8 +115,14 @@ TrackerNodeSummary RunTrackerNode(const TrackerNodeOptions& options) {
     // A recording replayed to nobody is wasted: give the testbench (or a monitor) time to join.
     constexpr auto kReaderWait = std::chrono::seconds(10);
     spdlog::info("waiting up to {} s for a reader of gw/tb/TrackingPoints", kReaderWait.count());
-    if (!writer.WaitForMatchedReaders(1, kReaderWait))
+    if (!writer.WaitForMatchedReaders(1, kReaderWait)) {
       spdlog::warn("no reader of gw/tb/TrackingPoints joined; replaying anyway");
+    } else {
+      // Matching is two-sided: the writer has seen the reader, but a best-effort reader drops
+      // samples from a writer it has not matched yet, which on a loaded machine can take a few
+      // hundred milliseconds more. The first frame of a recording is worth that wait.
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
   }
 
   TrackerNodeSummary summary;
