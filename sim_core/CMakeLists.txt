@@ -24,6 +24,7 @@ target_include_directories(sim_control INTERFACE ${CMAKE_SOURCE_DIR})
 
 add_library(sim_imaging STATIC
   imaging/carm.cc
+  imaging/field_of_view.cc
   imaging/fluoroscopy.cc
   imaging/scene_picture.cc
   imaging/tracking.cc)

@@ -1,5 +1,8 @@
 #include "actor_worker/simulated/sim_wire_environment.h"
 
+#include "idl/config/config_loader.h"
+#include "sim_core/imaging/field_of_view.h"
+
 namespace gw::actor {
 
 SimWireEnvironment::SimWireEnvironment(const gw::config::SimConfig& sim,
@@ -51,6 +54,10 @@ std::unique_ptr<NavigationTask> MakeSimNavigationTask(const gw::config::TaskConf
                                                       const gw::config::SimConfig& sim,
                                                       const gw::sim::VesselTree& vessel,
                                                       uint64_t seed) {
+  const gw::sim::CArm carm(gw::sim::CArmFromConfig(sim.imaging(), vessel));
+  const gw::sim::FieldOfViewReport view =
+      gw::sim::CheckFieldOfView(carm, vessel, gw::sim::kTaskViewMarginMm);
+  if (!view.ok()) throw gw::config::ConfigError(view.Problems("sim.imaging"));
   return std::make_unique<NavigationTask>(
       task, std::make_unique<SimWireEnvironment>(sim, task, vessel), seed);
 }

@@ -302,6 +302,30 @@ void VesselTree::Bounds(Vec3* lo, Vec3* hi) const {
   }
 }
 
+bool VesselTree::WireCanReach(int branch, size_t k) const {
+  const BranchSpec& b = spec_.branches[branch];
+  if (b.name != spec_.insertion.branch) return true;
+  // Within one radius behind the insertion still counts: the tube around the entry point.
+  return (b.points_mm[k] - spec_.insertion.point_mm).dot(spec_.insertion.direction) >=
+         -b.radii_mm[k];
+}
+
+void VesselTree::ReachableBounds(Vec3* lo, Vec3* hi) const {
+  *lo = Vec3::Constant(1e300);
+  *hi = Vec3::Constant(-1e300);
+  for (int branch = 0; branch < static_cast<int>(spec_.branches.size()); ++branch) {
+    const BranchSpec& b = spec_.branches[branch];
+    for (size_t k = 0; k < b.points_mm.size(); ++k) {
+      if (!WireCanReach(branch, k)) continue;
+      *lo = lo->cwiseMin(b.points_mm[k] - Vec3::Constant(b.radii_mm[k]));
+      *hi = hi->cwiseMax(b.points_mm[k] + Vec3::Constant(b.radii_mm[k]));
+    }
+  }
+  // The insertion point itself, should every point of its branch lie behind it.
+  *lo = lo->cwiseMin(spec_.insertion.point_mm);
+  *hi = hi->cwiseMax(spec_.insertion.point_mm);
+}
+
 double VesselTree::BranchLength(int branch) const {
   double length = 0;
   const auto& pts = spec_.branches[branch].points_mm;

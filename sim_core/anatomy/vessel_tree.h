@@ -102,6 +102,12 @@ class VesselTree {
   bool IsAncestorOrSelf(int ancestor, int branch) const;
   // Axis-aligned bounding box of every tube (points +- radius).
   void Bounds(Vec3* lo_mm, Vec3* hi_mm) const;
+  // Whether the wire can be at centreline point `k` of `branch`: everywhere but the insertion
+  // branch behind the insertion point (the wire enters there and goes along `direction`).
+  bool WireCanReach(int branch, size_t k) const;
+  // Bounding box of the tubes the wire can reach (points +- radius where WireCanReach): what a
+  // C-arm must see.
+  void ReachableBounds(Vec3* lo_mm, Vec3* hi_mm) const;
   double BranchLength(int branch) const;
   // Point on a branch's centreline at arc length s from its start (clamped).
   Vec3 PointAlong(int branch, double s_mm) const;

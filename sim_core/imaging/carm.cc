@@ -54,7 +54,7 @@ CArmGeometry CArmFromConfig(const gw::config::ImagingConfig& imaging, const Vess
   g.height_px = imaging.height_px();
   g.lao_deg = imaging.lao_deg();
   Eigen::Vector3d lo, hi;
-  vessel.Bounds(&lo, &hi);
+  vessel.ReachableBounds(&lo, &hi);
   g.isocenter_mm = 0.5 * (lo + hi);
   return g;
 }

@@ -51,8 +51,9 @@ class CArm {
   Eigen::Vector3d u_axis_, depth_axis_;
 };
 
-// The C-arm geometry of an imaging config, its isocentre at the centre of the vessel tree's
-// bounding box.
+// The C-arm geometry of an imaging config, its isocentre at the centre of the bounding box of
+// what the wire can reach (VesselTree::ReachableBounds: the tree without the vein behind the
+// insertion point), so the field of view is spent on the task.
 CArmGeometry CArmFromConfig(const gw::config::ImagingConfig& imaging, const VesselTree& vessel);
 
 }  // namespace gw::sim

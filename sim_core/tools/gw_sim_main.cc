@@ -34,6 +34,7 @@
 #include "deploy/runtime/run_main.h"
 #include "idl/config/actor_worker.pb.h"
 #include "sim_core/anatomy/vessel_file.h"
+#include "sim_core/imaging/field_of_view.h"
 #include "sim_core/imaging/fluoroscopy.h"
 #include "sim_core/imaging/scene_picture.h"
 #include "sim_core/physics/sim_config.h"
@@ -176,6 +177,11 @@ int Run(const gw::deploy::CommandLine& cli) {
   cv::VideoWriter video;
   std::unique_ptr<gw::sim::FluoroscopyRenderer> renderer;
   if (cli.GetSwitch("video")) {
+    // A tool for looking: it draws what it can, and says what the frames miss.
+    for (const std::string& problem :
+         gw::sim::CheckFieldOfView(sim.carm(), vessel, gw::sim::kTaskViewMarginMm)
+             .Problems("sim.imaging"))
+      spdlog::warn("{}", problem);
     const auto& g = sim.carm().geometry();
     video.open((out / "fluoro.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
                actor.task().control_frequency_hz(), cv::Size(g.width_px, g.height_px), false);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <map>
 
+#include "actor_worker/simulated/sim_wire_environment.h"
+#include "idl/config/config_loader.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/sim_core/sim_fixtures.h"
 
@@ -261,6 +263,28 @@ TEST_F(NavigationTaskTest, TargetsLieOnNavigableCentrelines) {
         NavigationTask bad(Task(false), &w, 1);
       },
       std::invalid_argument);
+}
+
+// A simulated task whose tree the C-arm cannot see whole is refused before any episode: on the
+// bench a tip outside the frame cannot be tracked, so training there would teach the policy to
+// act on points the bench never delivers.
+TEST(SimNavigationTask, ATreeLeavingTheFieldOfViewIsRefusedNamingTheBranch) {
+  const gw::config::TaskConfig task = gw::testing::DefaultLearnerConfig().task();
+  const gw::config::SimConfig sim = gw::sim::testing::DefaultSimConfig();  // 205 mm in view
+  // 290 mm of tube ahead of the insertion: it does not fit.
+  const gw::sim::VesselTree long_tube(gw::sim::testing::StraightTube(2, 300));
+  try {
+    MakeSimNavigationTask(task, sim, long_tube, 1);
+    FAIL() << "a 290 mm tube fits into a 205 mm field of view";
+  } catch (const gw::config::ConfigError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_NE(e.problems()[0].find("'tube' leaves the 205 x 205 mm field of view"),
+              std::string::npos)
+        << e.problems()[0];
+  }
+  // 170 mm (with the tube's radius and the 5 mm margin at both ends, 189 mm) does.
+  const gw::sim::VesselTree shorter(gw::sim::testing::StraightTube(2, 180));
+  EXPECT_NE(MakeSimNavigationTask(task, sim, shorter, 1), nullptr);
 }
 
 }  // namespace

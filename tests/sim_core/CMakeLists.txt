@@ -10,3 +10,4 @@ add_dependencies(gw_sim_cli_test gw-sim)
 gwnav_test(step_allocation_test unit SOURCES step_allocation_test.cc
            LIBS sim_core gwnav_allocation_counter)
 gwnav_test(linear_solver_test unit SOURCES linear_solver_test.cc LIBS sim_physics)
+gwnav_test(field_of_view_test unit SOURCES field_of_view_test.cc LIBS sim_core runtime)

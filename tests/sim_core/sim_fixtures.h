@@ -122,8 +122,8 @@ inline gw::config::SimConfig DefaultSimConfig() {
   imaging->set_source_to_image_mm(1200);
   imaging->set_source_to_isocenter_mm(800);
   imaging->set_pixel_pitch_mm(0.3);
-  imaging->set_width_px(512);
-  imaging->set_height_px(512);
+  imaging->set_width_px(1024);
+  imaging->set_height_px(1024);
   return c;
 }
 

@@ -18,14 +18,14 @@ using namespace std::chrono_literals;
 
 std::string GwTracker() { return t::ExecutableDir() + "/gw-tracker"; }
 
-// Frames of a wire advancing from the default config's insertion point (303.81, 331.82).
+// Frames of a wire advancing from the default config's insertion point (559.81, 749.34).
 void WriteFrames(const std::string& dir, int count) {
   std::filesystem::create_directories(dir);
-  const Eigen::Vector2d base(303.81, 345.0);
+  const Eigen::Vector2d base(559.81, 762.5);
   for (int k = 0; k < count; ++k) {
     const Eigen::Vector2d tip = base + Eigen::Vector2d(0.5 * k, -120 - 3.0 * k);
     const cv::Mat frame = gw::tracker::testing::RenderAnalytic(
-        512, 512, {{{base, tip}, 2.225, 1.0}}, 0.8, 2.0, static_cast<uint64_t>(k));
+        1024, 1024, {{{base, tip}, 2.225, 1.0}}, 0.8, 2.0, static_cast<uint64_t>(k));
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%03d.png", k);
     ASSERT_TRUE(cv::imwrite(dir + name, frame));
@@ -81,12 +81,35 @@ TEST(GwTrackerCli, BadRecordingsExitWithCodeTwoAndSayWhy) {
   }
 }
 
+// With a vessel to back-project onto, the insertion pixel the tracker searches from must be
+// where the imaging projects the vessel's insertion: a config kept from another detector is
+// refused with both positions, not run to find no wire in any frame.
+TEST(GwTrackerCli, AnInsertionPixelOffTheVesselsIsAConfigError) {
+  const std::string dir = t::MakeTempDir("gw_tracker_cli_insertion");
+  WriteFrames(dir + "/frames", 1);
+  std::ifstream in(t::ExecutableDir() + "/../share/gwnav/config/tracker.pbtxt");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string line = "insertion_v_px: 749.34";
+  ASSERT_NE(text.find(line), std::string::npos);
+  text.replace(text.find(line), line.size(), "insertion_v_px: 331.82");  // the 512 px detector's
+  std::ofstream(dir + "/tracker.pbtxt") << text;
+  t::ChildProcess run({GwTracker(), "--config", dir + "/tracker.pbtxt", "run", "--frames",
+                       dir + "/frames", "--domain", std::to_string(t::TestDomain())},
+                      dir + "/run.log");
+  EXPECT_EQ(run.WaitExit(60s), 2) << run.Output();
+  EXPECT_NE(run.Output().find("insertion_u_px, insertion_v_px: (559.81, 331.82) is 417.5 px from "
+                              "where the imaging projects the insertion of 'porcine_liver_v2', "
+                              "(559.81, 749.34)"),
+            std::string::npos)
+      << run.Output();
+}
+
 TEST(GwTrackerCli, ATruncatedVideoKeepsWhatWasTrackedAndExitsWithCodeTwo) {
   const std::string dir = t::MakeTempDir("gw_tracker_cli_truncated");
   WriteFrames(dir + "/frames", 12);
   {
     cv::VideoWriter video(dir + "/whole.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 7.5,
-                          cv::Size(512, 512), false);
+                          cv::Size(1024, 1024), false);
     ASSERT_TRUE(video.isOpened());
     for (int k = 0; k < 12; ++k) {
       char name[32];

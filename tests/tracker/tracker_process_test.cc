@@ -113,7 +113,7 @@ TEST_F(TrackerProcess, PublishesOnePointSetPerFrameAndRefusesBadFramesWithTheirR
     bad.push_back({"short payload", f, "1000 bytes"});
     f = frame_of(good[0]);
     f.pixels().push_back(0);
-    bad.push_back({"long payload", f, "262145 bytes"});
+    bad.push_back({"long payload", f, std::to_string(good[0].total() + 1) + " bytes"});
     f = frame_of(good[0]);
     f.format(static_cast<gw::tb::v2::PixelFormat>(7));
     bad.push_back({"unknown format", f, "pixel format"});
@@ -127,10 +127,10 @@ TEST_F(TrackerProcess, PublishesOnePointSetPerFrameAndRefusesBadFramesWithTheirR
     f = frame_of(cv::Mat());
     bad.push_back({"empty", f, "empty"});
     f = frame_of(cv::Mat(256, 256, CV_8UC1, cv::Scalar(120)));
-    bad.push_back({"another size", f, "expected 512 x 512"});
-    bad.push_back({"all white", frame_of(cv::Mat(512, 512, CV_8UC1, cv::Scalar(255))), ""});
-    bad.push_back({"all black", frame_of(cv::Mat(512, 512, CV_8UC1, cv::Scalar(0))), ""});
-    cv::Mat full_range(512, 512, CV_16UC1);
+    bad.push_back({"another size", f, "expected 1024 x 1024"});
+    bad.push_back({"all white", frame_of(cv::Mat(1024, 1024, CV_8UC1, cv::Scalar(255))), ""});
+    bad.push_back({"all black", frame_of(cv::Mat(1024, 1024, CV_8UC1, cv::Scalar(0))), ""});
+    cv::Mat full_range(1024, 1024, CV_16UC1);
     cv::randu(full_range, 0, 65536);
     bad.push_back({"16-bit full range noise", frame_of(full_range), ""});
   }

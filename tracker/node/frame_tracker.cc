@@ -1,7 +1,13 @@
 #include "tracker/node/frame_tracker.h"
 
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "idl/config/config_loader.h"
 #include "sim_core/anatomy/vessel_file.h"
 #include "sim_core/imaging/carm.h"
+#include "sim_core/imaging/field_of_view.h"
 #include "tracker/core/frame_check.h"
 #include "tracker/core/image_plane.h"
 
@@ -12,6 +18,24 @@ FrameTracker::FrameTracker(const gw::config::TrackerConfig& config)
   if (!config.vessel().empty()) {
     const gw::sim::VesselTree vessel = gw::sim::LoadVessel(config.vessel());
     const gw::sim::CArm carm(gw::sim::CArmFromConfig(config.imaging(), vessel));
+    // The insertion pixel the tracker searches from must be the vessel's, as this C-arm
+    // projects it: otherwise no wire is ever found, and the reason would be far from obvious.
+    const Eigen::Vector2d insertion = carm.ToPixel(vessel.insertion().point_mm);
+    const Eigen::Vector2d configured(config.insertion_u_px(), config.insertion_v_px());
+    if ((insertion - configured).norm() > config.insertion_search_radius_px()) {
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "insertion_u_px, insertion_v_px: (%.2f, %.2f) is %.1f px from where the "
+                    "imaging projects the insertion of '%s', (%.2f, %.2f), more than "
+                    "insertion_search_radius_px (%.0f)",
+                    configured.x(), configured.y(), (insertion - configured).norm(),
+                    vessel.name().c_str(), insertion.x(), insertion.y(),
+                    config.insertion_search_radius_px());
+      throw gw::config::ConfigError({text});
+    }
+    const gw::sim::FieldOfViewReport view =
+        gw::sim::CheckFieldOfView(carm, vessel, gw::sim::kTaskViewMarginMm);
+    for (const std::string& problem : view.Problems("imaging")) spdlog::warn("{}", problem);
     registration_ = std::make_unique<VesselRegistration>(
         vessel, carm, config.back_projection(), config.tip_filter().reacquire_after_frames());
     frame_size_ = cv::Size(config.imaging().width_px(), config.imaging().height_px());
