@@ -154,8 +154,9 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
     if (link_reported_lost && t >= next_reconnect_s) {
       next_reconnect_s = t + kReconnectPeriodS;
       try {
-        client.reset();
-        link = OpenLink(config);
+        std::unique_ptr<ByteLink> reopened = OpenLink(config);  // throws while the port is gone
+        client.reset();                                         // it refers to the old link
+        link = std::move(reopened);
         client = std::make_unique<DeviceClient>(*link, client_settings);
         client->Start(now_ms());
         link_reported_lost = false;

@@ -326,6 +326,9 @@ TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
   EXPECT_NE(s.fault().find("link lost"), std::string::npos) << s.fault();
   EXPECT_NE(s.reason().find("waiting for the device"), std::string::npos) << s.reason();
   EXPECT_EQ(emulator_->WaitExit(10s), 0);
+  // Long enough without a port for the agent's attempts to reopen it to fail (every 0.5 s).
+  const tb::ManipulatorState gone = Watch(1.2);
+  EXPECT_EQ(gone.mode(), tb::MANIPULATOR_FAULT) << manipulator_->Output();
 
   t::ChildProcess replugged({Bin("gw-device-emu"), "--link", port(), "--seconds", "60"},
                             dir_ + "/emu2.log");
@@ -363,6 +366,8 @@ TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
   EXPECT_GE(policy_again, 0) << manipulator_->Output();
   replugged.Signal(SIGTERM);
   EXPECT_EQ(replugged.WaitExit(10s), 0);
+  manipulator_->Signal(SIGTERM);
+  EXPECT_EQ(manipulator_->WaitExit(20s), 0) << manipulator_->Output();
 }
 
 // The device measures the force at the wire's base: the wire meets an obstacle 10 mm past the
