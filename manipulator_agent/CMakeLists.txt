@@ -2,7 +2,7 @@
 #   manipulator_agent     the config rules (for gw-config)
 #   manipulator_protocol  the device protocol (docs/device_protocol.md): CRC-16, frames, messages
 #   manipulator_safety    the host safety layer: every command and report passes through it
-#   manipulator_device    the device side: motion models and the firmware logic (emulator, twin)
+#   manipulator_device    the device side: motion models, the firmware logic, the pty it serves on
 #   manipulator_backend   the host's device link: serial port, in-process device, protocol client
 #   manipulator_node      the gw-manipulator process on the DDS domain
 #   gw-manipulator, gw-device-emu, gw-teleop   the executables
@@ -25,9 +25,10 @@ target_compile_options(manipulator_safety PRIVATE ${GWNAV_WARNINGS})
 
 add_library(manipulator_device STATIC
   device/device_firmware.cc
-  device/motion_model.cc)
+  device/motion_model.cc
+  device/pty_port.cc)
 target_include_directories(manipulator_device PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(manipulator_device PUBLIC manipulator_protocol)
+target_link_libraries(manipulator_device PUBLIC manipulator_protocol util)
 target_compile_options(manipulator_device PRIVATE ${GWNAV_WARNINGS})
 
 add_library(manipulator_backend STATIC
@@ -49,7 +50,7 @@ target_link_libraries(gw-manipulator PRIVATE manipulator_node manipulator_agent 
 target_compile_options(gw-manipulator PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(gw-device-emu tools/gw_device_emu_main.cc)
-target_link_libraries(gw-device-emu PRIVATE manipulator_device runtime util)
+target_link_libraries(gw-device-emu PRIVATE manipulator_device runtime)
 target_compile_options(gw-device-emu PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(gw-teleop tools/gw_teleop_main.cc)

@@ -9,23 +9,16 @@
 // The fault options make it stop answering, answer garbage, close the terminal (the port
 // disappears) or report an encoder fault after S seconds, to test the host. Ends after
 // --seconds (default: never) or on SIGINT / SIGTERM; exit 0.
-#include <fcntl.h>
-#include <poll.h>
-#include <pty.h>
 #include <spdlog/spdlog.h>
-#include <termios.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
-#include <cstring>
-#include <fstream>
 
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/logging.h"
 #include "deploy/runtime/run_main.h"
 #include "deploy/runtime/shutdown_signal.h"
 #include "manipulator_agent/device/device_firmware.h"
+#include "manipulator_agent/device/pty_port.h"
 
 namespace {
 
@@ -57,27 +50,9 @@ int main(int argc, char** argv) {
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-device-emu", -1, cli.Get("log-level"));
     gw::deploy::ShutdownSignal::Install();
-    int master = -1, slave = -1;
-    char name[256] = {0};
-    termios raw{};
-    cfmakeraw(&raw);
-    if (openpty(&master, &slave, name, &raw, nullptr) != 0)
-      throw std::runtime_error(std::string("openpty: ") + std::strerror(errno));
-    fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
-    spdlog::info("device on {}", name);
-    if (cli.IsSet("path-file")) {
-      const std::string tmp = cli.Get("path-file") + ".tmp";
-      std::ofstream(tmp) << name << "\n";
-      std::rename(tmp.c_str(), cli.Get("path-file").c_str());
-    }
-    if (cli.IsSet("link")) {
-      const std::string tmp = cli.Get("link") + ".tmp";
-      std::remove(tmp.c_str());
-      if (::symlink(name, tmp.c_str()) != 0 ||
-          std::rename(tmp.c_str(), cli.Get("link").c_str()) != 0)
-        throw std::runtime_error("cannot link " + cli.Get("link") + " to " + name + ": " +
-                                 std::strerror(errno));
-    }
+    gw::manipulator::PtyPort port(cli.IsSet("path-file") ? cli.Get("path-file") : "",
+                                  cli.IsSet("link") ? cli.Get("link") : "");
+    spdlog::info("device on {}", port.path());
     gw::manipulator::RampMotionSettings motion;
     motion.backlash_mm = cli.GetDouble("backlash-mm");
     gw::manipulator::FirmwareSettings settings;
@@ -106,30 +81,10 @@ int main(int argc, char** argv) {
       if (after(silent_after)) firmware.Silence(true);
       if (after(garbage_after)) firmware.AnswerGarbage(true);
       if (after(fault_after)) firmware.InjectFaults(gw::manipulator::protocol::fault_bit::kEncoder);
-      pollfd p{master, POLLIN, 0};
-      ::poll(&p, 1, 1);
-      const ssize_t n = ::read(master, buffer, sizeof buffer);
-      if (n > 0) firmware.Receive(buffer, static_cast<size_t>(n), now_ms());
+      const size_t n = port.Read(buffer, sizeof buffer, 1);
+      if (n > 0) firmware.Receive(buffer, n, now_ms());
       firmware.Tick(now_ms());
-      const std::vector<uint8_t> out = firmware.TakeOutput();
-      size_t done = 0;
-      while (done < out.size()) {
-        const ssize_t w = ::write(master, out.data() + done, out.size() - done);
-        if (w > 0) {
-          done += static_cast<size_t>(w);
-        } else {
-          break;  // nobody reads (no host yet): the bytes are dropped, as on a real line
-        }
-      }
-    }
-    ::close(slave);
-    ::close(master);
-    // The link goes with the terminal, unless a newer emulator already replaced it.
-    if (cli.IsSet("link")) {
-      char target[256] = {0};
-      if (::readlink(cli.Get("link").c_str(), target, sizeof target - 1) > 0 &&
-          std::string(target) == name)
-        std::remove(cli.Get("link").c_str());
+      port.Write(firmware.TakeOutput());
     }
     spdlog::info("device off ({} frames, {} velocities, {} watchdog stops, {} e-stops)",
                  firmware.counters().frames, firmware.counters().velocities,
