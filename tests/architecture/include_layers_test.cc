@@ -305,6 +305,10 @@ TEST(IncludeLayers, TheLearningMathsAndTheTestbenchSideStayFreeOfWhatTheyMustNot
   const std::set<std::string>& task = table.reachable.at("actor_task");
   EXPECT_EQ(task.count("sim_physics"), 0u) << "the task (and so a testbench) reaches the physics";
   EXPECT_EQ(task.count("idl"), 0u);
+  // The manipulator agent drives a twin as it drives hardware: through the device protocol only.
+  const std::set<std::string>& agent = table.reachable.at("manipulator_node");
+  EXPECT_EQ(agent.count("manipulator_twin"), 0u) << "the agent reaches the twin";
+  EXPECT_EQ(agent.count("sim_physics"), 0u) << "the agent reaches the physics";
   for (const char* bottom : {"runtime", "idl_config"}) {
     for (const std::string& u : table.reachable.at(bottom)) {
       EXPECT_TRUE(u == "runtime" || u == "idl_config") << bottom << " reaches " << u;

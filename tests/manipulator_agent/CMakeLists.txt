@@ -6,3 +6,6 @@ add_dependencies(manipulator_process_test gw-manipulator gw-device-emu gw-wire-p
 gwnav_test(device_firmware_test unit SOURCES device_firmware_test.cc LIBS manipulator_backend)
 gwnav_test(teleop_keys_test unit SOURCES teleop_keys_test.cc LIBS manipulator_node)
 add_dependencies(teleop_keys_test gw-teleop)
+gwnav_test(twin_motion_model_test unit SOURCES twin_motion_model_test.cc LIBS manipulator_twin)
+gwnav_test(twin_loop_test integration SOURCES twin_loop_test.cc LIBS idl)
+add_dependencies(twin_loop_test gw-twin gw-manipulator gw-tracker)
