@@ -12,6 +12,7 @@
 
 #include "idl/dds/participant.h"
 #include "tests/support/child_process.h"
+#include "tests/support/test_participant.h"
 
 namespace {
 
@@ -36,12 +37,7 @@ std::string WaitForPath(const std::string& file) {
 class ManipulatorProcess : public ::testing::Test {
  protected:
   ManipulatorProcess()
-      : participant_([] {
-          gw::dds::ParticipantOptions o;
-          o.domain_id = static_cast<uint32_t>(t::TestDomain());
-          o.name = "manipulator_process_test";
-          return o;
-        }()),
+      : participant_(t::TestParticipantOptions("manipulator_process_test")),
         policy_(participant_.MakeWriter<tb::ManipulatorCommand>()),
         operator_(
             participant_.MakeWriter<tb::ManipulatorCommand>("manipulator_command_safety_writer")),

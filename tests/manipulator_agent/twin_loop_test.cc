@@ -14,6 +14,7 @@
 
 #include "idl/dds/participant.h"
 #include "tests/support/child_process.h"
+#include "tests/support/test_participant.h"
 
 namespace {
 
@@ -27,12 +28,7 @@ std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + nam
 class TwinLoop : public ::testing::Test {
  protected:
   TwinLoop()
-      : participant_([] {
-          gw::dds::ParticipantOptions o;
-          o.domain_id = static_cast<uint32_t>(t::TestDomain());
-          o.name = "twin_loop_test";
-          return o;
-        }()),
+      : participant_(t::TestParticipantOptions("twin_loop_test")),
         commands_(participant_.MakeWriter<tb::ManipulatorCommand>()),
         states_(participant_.MakeReader<tb::ManipulatorState>()),
         points_(participant_.MakeReader<tb::TrackingPoints>()) {}

@@ -13,6 +13,7 @@
 #include "idl/dds/participant.h"
 #include "sim_core/anatomy/vessel_file.h"
 #include "tests/support/child_process.h"
+#include "tests/support/test_participant.h"
 #include "tests/tracker/analytic_frames.h"
 #include "tests/tracker/fluoro_samples.h"
 #include "tracker/synthetic/simulated_sequence.h"
@@ -47,12 +48,7 @@ std::vector<cv::Mat> DefaultVesselFrames(int count) {
 class TrackerProcess : public ::testing::Test {
  protected:
   TrackerProcess()
-      : participant_([] {
-          gw::dds::ParticipantOptions o;
-          o.domain_id = static_cast<uint32_t>(t::TestDomain());
-          o.name = "tracker_process_test";
-          return o;
-        }()),
+      : participant_(t::TestParticipantOptions("tracker_process_test")),
         frames_(participant_.MakeWriter<FluoroFrame>()),
         points_(participant_.MakeReader<TrackingPoints>()) {}
 
