@@ -3,6 +3,7 @@
 #                    testbench), the episode runner with exploration, the evaluation report;
 #                    knows anatomy, imaging and learning, not the physics
 #   actor_simulated  the simulator behind that interface, and the actor config's rules
+#   actor_testbench  a bench (tracker + manipulator, or the digital twin) behind that interface
 #   actor_node       the actor process: episodes out and weights in over DDS
 #   actor_local      the one-process trainer: environments on threads, the learner in-process
 add_library(actor_task STATIC
@@ -18,6 +19,11 @@ add_library(actor_simulated STATIC
   simulated/sim_wire_environment.cc)
 target_link_libraries(actor_simulated PUBLIC actor_task sim_physics)
 target_compile_options(actor_simulated PRIVATE ${GWNAV_WARNINGS})
+
+add_library(actor_testbench STATIC testbench/bench_wire_environment.cc)
+target_include_directories(actor_testbench PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(actor_testbench PUBLIC actor_task)
+target_compile_options(actor_testbench PRIVATE ${GWNAV_WARNINGS})
 
 add_library(actor_node STATIC node/actor_node.cc)
 target_link_libraries(actor_node PUBLIC actor_task learner_wire idl runtime Threads::Threads)
