@@ -134,6 +134,26 @@ TEST(WireTracker, FlatFramesHaveNoTip) {
   }
 }
 
+// Uniform noise is ridge everywhere, and a path through it always reaches the insertion point:
+// without the seed-fraction rule most such frames gave a confident tip (15 of 20 at 1024 px).
+TEST(WireTracker, NoiseHasNoWire) {
+  const auto config = Config();
+  cv::RNG rng(7);
+  for (int k = 0; k < 12; ++k) {
+    WireTracker tracker(config);
+    cv::Mat noise(512, 512, k % 2 == 0 ? CV_16UC1 : CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, k % 2 == 0 ? 65536 : 256);
+    const TrackResult& result = tracker.Track(noise);
+    EXPECT_FALSE(result.tip_valid) << "noise frame " << k;
+    EXPECT_NE(result.reason.find("no distinct wire"), std::string::npos) << result.reason;
+  }
+  // A wire over a noisy but realistic background still is one.
+  WireTracker tracker(config);
+  const Vector2d base(256.5, 490.5), tip(256.5, 300.5);
+  const cv::Mat frame = RenderAnalytic(512, 512, {{{base, tip}, kWireRadiusPx, 1.0}}, 0.8, 2.0, 9);
+  EXPECT_TRUE(tracker.Track(frame).tip_valid) << tracker.last().reason;
+}
+
 TEST(WireTracker, AJumpBeyondTheGateIsRejectedAndTheTrackRecovers) {
   auto config = Config();
   WireTracker tracker(config);

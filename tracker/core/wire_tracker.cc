@@ -187,6 +187,15 @@ bool WireTracker::FindWire(const cv::Mat& frame, const cv::Rect& window,
   // Hysteresis, then the component that passes the insertion point.
   cv::compare(strength, ridge.low_threshold(), low, cv::CMP_GT);
   cv::compare(strength, ridge.high_threshold(), high, cv::CMP_GT);
+  // A wire seeds a thin line; noise or texture seeds everywhere, and some path through it
+  // always reaches the insertion point: such a frame has no wire to report.
+  const double seed_fraction = cv::countNonZero(high) / static_cast<double>(high.total());
+  if (seed_fraction > ridge.max_seed_fraction()) {
+    Fail("no distinct wire: " + Decimals(100 * seed_fraction, 1) +
+         " % of the search window is ridge (max_seed_fraction " +
+         Decimals(100 * ridge.max_seed_fraction(), 1) + " %): noise or texture");
+    return false;
+  }
   const int label_count =
       cv::connectedComponentsWithStats(low, labels, stats_, centroids_, 8, CV_32S);
   std::vector<uint8_t> seeded(static_cast<size_t>(label_count), 0), at_insertion(seeded);

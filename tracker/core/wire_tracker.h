@@ -16,6 +16,8 @@
 // crossings; learned trackers do better on real data, but need training data this project does
 // not yet have, and the classical pipeline is transparent and fast on one core.
 //
+// A frame whose search window is ridge in more than max_seed_fraction of its pixels is noise or
+// texture (a path through it always reaches the insertion point) and has no wire.
 // A frame's tip is valid only if a wire was found, its tip is inside the image (not within
 // one wire diameter of the border), it passed the gate, and the confidence (the ridge strength
 // near the tip between the two thresholds, lowered by the distance to the prediction) reaches
