@@ -200,16 +200,32 @@ double SecondsSince(SteadyClock::time_point t0) {
 }
 
 // Serialises, writes atomically, prunes and logs; runs on either thread.
+// What a checkpoint holds, as its log line says once the file is on disk.
+struct CheckpointContents {
+  int64_t replay_transitions = 0, updates = 0, policy_version = 0;
+};
+
+CheckpointContents ContentsOf(const Learner& learner) {
+  return {static_cast<int64_t>(learner.replay_transitions()),
+          static_cast<int64_t>(learner.counters().updates),
+          static_cast<int64_t>(learner.counters().policy_version)};
+}
+
+// The line is written after the file is complete (renamed into place), also for a background
+// write: whoever reads the log may rely on the checkpoint it names being there.
 std::filesystem::path StoreCheckpoint(const checkpoint::Checkpoint& c,
-                                      const std::filesystem::path& run_dir, int64_t updates,
-                                      int keep_last, double capture_s) {
+                                      const std::filesystem::path& run_dir,
+                                      const CheckpointContents& contents, int keep_last,
+                                      double capture_s) {
   const auto t0 = SteadyClock::now();
-  const auto path = CheckpointPath(run_dir, updates);
+  const auto path = CheckpointPath(run_dir, contents.updates);
   WriteCheckpointFile(c, path);
   PruneCheckpoints(run_dir, keep_last);
-  spdlog::info("checkpoint {} ({:.1f} MB; captured in {:.2f} s, written in {:.2f} s)",
-               path.filename().string(), std::filesystem::file_size(path) / 1e6, capture_s,
-               SecondsSince(t0));
+  spdlog::info(
+      "checkpoint {} holds replay {} transitions, {} updates, policy version {} ({:.1f} MB; "
+      "captured in {:.2f} s, written in {:.2f} s)",
+      path.filename().string(), contents.replay_transitions, contents.updates,
+      contents.policy_version, std::filesystem::file_size(path) / 1e6, capture_s, SecondsSince(t0));
   return path;
 }
 
@@ -222,7 +238,7 @@ std::filesystem::path RunDirectory::WriteCheckpoint(Learner& learner,
   FinishCheckpointLocked();
   const auto t0 = SteadyClock::now();
   const auto c = CaptureCheckpoint(learner, progress, include_replay);
-  return StoreCheckpoint(c, dir_, learner.counters().updates, keep_last, SecondsSince(t0));
+  return StoreCheckpoint(c, dir_, ContentsOf(learner), keep_last, SecondsSince(t0));
 }
 
 void RunDirectory::BeginCheckpoint(Learner& learner, const checkpoint::Progress& progress,
@@ -233,11 +249,10 @@ void RunDirectory::BeginCheckpoint(Learner& learner, const checkpoint::Progress&
   auto c = std::make_shared<const checkpoint::Checkpoint>(
       CaptureCheckpoint(learner, progress, include_replay));
   const double capture_s = SecondsSince(t0);
-  pending_checkpoint_ =
-      std::async(std::launch::async,
-                 [c, dir = dir_, updates = learner.counters().updates, keep_last, capture_s] {
-                   return StoreCheckpoint(*c, dir, updates, keep_last, capture_s);
-                 });
+  pending_checkpoint_ = std::async(
+      std::launch::async, [c, dir = dir_, contents = ContentsOf(learner), keep_last, capture_s] {
+        return StoreCheckpoint(*c, dir, contents, keep_last, capture_s);
+      });
 }
 
 std::filesystem::path RunDirectory::FinishCheckpoint() {

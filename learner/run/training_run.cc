@@ -158,10 +158,7 @@ std::filesystem::path TrainingRun::Checkpoint(bool final, const checkpoint::Prog
   } else {  // training goes on while the file is written
     run_.BeginCheckpoint(learner_, state, c.include_replay(), c.keep_last());
   }
-  last_checkpoint_ = Clock::now();
-  spdlog::info("checkpoint holds replay {} transitions, {} updates, policy version {}",
-               learner_.replay_transitions(), learner_.counters().updates,
-               learner_.counters().policy_version);
+  last_checkpoint_ = Clock::now();  // its log line comes once the file is on disk
   return file;
 }
 

@@ -242,11 +242,12 @@ TEST_F(DistributedTraining, FlowFaultsAndResume) {
   }
 
   // 4. The learner killed without warning, then resumed.
-  ASSERT_TRUE(learner->WaitForOutput("checkpoint holds replay", 20s));
+  // The line comes once the checkpoint is on disk (it is written in the background).
+  ASSERT_TRUE(learner->WaitForOutput(" holds replay ", 20s));
   learner->Signal(SIGKILL);
   ASSERT_TRUE(learner->WaitExit(5s).has_value());
   const int64_t replay_at_checkpoint =
-      LastMatch(learner->Output(), "checkpoint holds replay ([0-9]+) transitions");
+      LastMatch(learner->Output(), " holds replay ([0-9]+) transitions");
   const int64_t episodes_before = LastMatch(learner->Output(), "env steps ([0-9]+) ");
   ASSERT_GT(replay_at_checkpoint, 0);
   learner = StartLearner(true, "learner-resumed.log");
