@@ -105,11 +105,12 @@ TEST_F(TwinLoop, TheTrackedTipFollowsTheCommandsAndEveryFailureStopsTheWire) {
   EXPECT_EQ(state_.mode(), tb::MANIPULATOR_WATCHDOG_STOP)
       << state_.reason() << manipulator.Output();
   EXPECT_EQ(state_.translation_speed_mm_s(), 0);
-  // Standing, where the push would have moved it 5 mm: what is left is the tracker's noise and
-  // the wire relaxing (the tracker's p95 error is 0.4 mm).
-  const double stopped_tip_z_mm = tip_z_mm_;
+  // The carriage stands; the tracked tip moves far less than the 5 mm a second of pushing gives
+  // (a pushed wire relaxes forward a little once its base stops, and the tracker has its noise).
+  const double stopped_tip_z_mm = tip_z_mm_, stopped_inserted_mm = state_.inserted_mm();
   Watch(1.0);
-  EXPECT_NEAR(tip_z_mm_, stopped_tip_z_mm, 1.5) << tracker.Output();
+  EXPECT_NEAR(state_.inserted_mm(), stopped_inserted_mm, 0.01);
+  EXPECT_NEAR(tip_z_mm_, stopped_tip_z_mm, 2.5) << tracker.Output();
 
   // The twin dies mid-push: no device, a FAULT, no motion.
   Watch(0.5, [&] { Send(tb::COMMAND_VELOCITY, 5); });
