@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 
 #include "deploy/runtime/process_config.h"
 #include "idl/config/actor_worker.pb.h"
@@ -166,17 +167,31 @@ TEST_F(TrackerProcess, ReplaysARecordingAtItsFrameRateAndEnds) {
                           dir + "/tracker.log");
   std::vector<TrackingPoints> received;
   const auto deadline = std::chrono::steady_clock::now() + 30s;
-  while (received.size() < good.size() && std::chrono::steady_clock::now() < deadline) {
+  // Until all came, or the replay has ended and its last sample had time to arrive.
+  std::optional<std::chrono::steady_clock::time_point> ended_at;
+  while (received.size() < good.size() && std::chrono::steady_clock::now() < deadline &&
+         !(ended_at && std::chrono::steady_clock::now() > *ended_at + 500ms)) {
     if (auto sample = points_.WaitTakeNext(200ms)) received.push_back(*sample);
+    if (!ended_at && tracker.Output().find("stopped after") != std::string::npos)
+      ended_at = std::chrono::steady_clock::now();
   }
-  // A replay waits for its reader, then plays every frame once, in order.
-  ASSERT_EQ(received.size(), good.size()) << tracker.Output();
-  for (size_t k = 0; k < received.size(); ++k) {
-    EXPECT_EQ(received[k].frame_seq(), k);
-    EXPECT_TRUE(received[k].tip_valid()) << received[k].reason();
-  }
+  // A replay waits for its reader, then plays every frame once, in order: its own summary says
+  // what it played. TrackingPoints is best effort with a 100 ms lifespan (a stale tip must never
+  // drive the wire), so on a loaded machine a sample can be lost on the way (one of six was, in
+  // a parallel ctest); what arrives comes in order, once each, with a valid tip.
   EXPECT_EQ(tracker.WaitExit(20s), 0) << tracker.Output();
   EXPECT_NE(tracker.Output().find("(6 images)"), std::string::npos) << tracker.Output();
+  EXPECT_NE(tracker.Output().find("stopped after 6 frames: tip valid in 6, 0 refused"),
+            std::string::npos)
+      << tracker.Output();
+  ASSERT_FALSE(received.empty()) << tracker.Output();
+  for (size_t k = 0; k < received.size(); ++k) {
+    EXPECT_LT(received[k].frame_seq(), good.size());
+    if (k > 0) {
+      EXPECT_GT(received[k].frame_seq(), received[k - 1].frame_seq());
+    }
+    EXPECT_TRUE(received[k].tip_valid()) << received[k].reason();
+  }
 }
 
 TEST(TrackerProcessFlags, PrintConfigShowsTheFlagsApplied) {
