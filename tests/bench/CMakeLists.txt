@@ -26,7 +26,6 @@ target_compile_options(tracker_latency_bench PRIVATE ${GWNAV_WARNINGS})
 add_dependencies(tracker_latency_bench gw-tracker)
 
 add_executable(manipulator_bench manipulator_bench.cc)
-target_link_libraries(manipulator_bench PRIVATE manipulator_device idl runtime gwnav_test_support
-                      util)
+target_link_libraries(manipulator_bench PRIVATE manipulator_device idl runtime gwnav_test_support)
 target_compile_options(manipulator_bench PRIVATE ${GWNAV_WARNINGS})
 add_dependencies(manipulator_bench gw-manipulator)

@@ -21,13 +21,8 @@
 //                          device overlapped no such stall (woken > 1 ms late): what the
 //                          manipulator adds on a machine that does not stall
 // Prints one JSON object; progress goes to stderr.
-#include <fcntl.h>
-#include <poll.h>
 #include <pthread.h>
-#include <pty.h>
 #include <signal.h>
-#include <termios.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -44,6 +39,7 @@
 #include "deploy/runtime/sample_stats.h"
 #include "idl/dds/participant.h"
 #include "manipulator_agent/device/device_firmware.h"
+#include "manipulator_agent/device/pty_port.h"
 #include "tests/support/child_process.h"
 
 namespace {
@@ -59,13 +55,7 @@ double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 // when each velocity and e-stop arrived and when the carriage last moved.
 class EmulatedDevice {
  public:
-  EmulatedDevice() {
-    termios raw{};
-    cfmakeraw(&raw);
-    char name[256] = {0};
-    if (openpty(&master_, &slave_, name, &raw, nullptr) != 0) throw std::runtime_error("openpty");
-    fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
-    path_ = name;
+  EmulatedDevice() : port_("", "") {
     thread_ = std::thread([this] {
       // A device's firmware runs on its own microcontroller, never behind the host's processes:
       // real-time priority where allowed stands for that.
@@ -78,10 +68,8 @@ class EmulatedDevice {
   ~EmulatedDevice() {
     stop_ = true;
     thread_.join();
-    ::close(slave_);
-    ::close(master_);
   }
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return port_.path(); }
 
   struct Velocity {
     float value;
@@ -117,11 +105,9 @@ class EmulatedDevice {
     uint8_t buffer[512];
     uint64_t velocities = 0, estops = 0;
     while (!stop_) {
-      pollfd p{master_, POLLIN, 0};
-      ::poll(&p, 1, 1);
-      const ssize_t n = ::read(master_, buffer, sizeof buffer);
+      const size_t n = port_.Read(buffer, sizeof buffer, 1);
       if (n > 0) {
-        firmware.Receive(buffer, static_cast<size_t>(n), now_ms());
+        firmware.Receive(buffer, n, now_ms());
         const auto at = Clock::now();
         std::lock_guard<std::mutex> lock(mutex_);
         if (firmware.counters().velocities != velocities) {
@@ -140,18 +126,11 @@ class EmulatedDevice {
         moving_ = m.translation_speed_mm_s != 0 || m.rotation_speed_rad_s != 0;
         if (moving_) last_moving_ = Clock::now();
       }
-      const std::vector<uint8_t> out = firmware.TakeOutput();
-      size_t done = 0;
-      while (done < out.size()) {
-        const ssize_t w = ::write(master_, out.data() + done, out.size() - done);
-        if (w <= 0) break;
-        done += static_cast<size_t>(w);
-      }
+      port_.Write(firmware.TakeOutput());
     }
   }
 
-  int master_ = -1, slave_ = -1;
-  std::string path_;
+  gw::manipulator::PtyPort port_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::mutex mutex_;
