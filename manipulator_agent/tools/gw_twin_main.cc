@@ -10,8 +10,10 @@
 // could see it. Ends after --seconds or on SIGINT / SIGTERM; exit 0.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +114,8 @@ int main(int argc, char** argv) {
       const double radius_mm = twin->simulator().wire().outer_radius_mm;
       const float pitch_mm = static_cast<float>(config.sim().imaging().pixel_pitch_mm());
       uint64_t frame_seq = 0;
+      const uint64_t report_every_frames =
+          std::max<uint64_t>(1, static_cast<uint64_t>(std::lround(10.0 / period_s)));  // 10 s
       cv::Mat image;
       std::vector<double> render_ms;
       auto next = Clock::now();
@@ -148,18 +152,27 @@ int main(int argc, char** argv) {
                 << w.max_contact_force_n << "," << w.signals.base_force_n << "\n";
           truth.flush();  // a killed twin keeps its record up to its last frame
         }
-        if (frame_seq % 75 == 0) {  // every 10 s at 7.5 Hz
+        if (frame_seq % report_every_frames == 0) {
           spdlog::info("frame {}: inserted {:.1f} mm, tip in {}, render p50 {:.1f} ms", frame_seq,
                        snapshot.wire.inserted_mm,
                        snapshot.wire.tip_branch >= 0
                            ? vessel.branches()[snapshot.wire.tip_branch].name
                            : std::string("(none)"),
                        gw::deploy::Quantile(render_ms, 0.5));
+          render_ms.clear();  // the next line's median is of the frames since this one
         }
         ++frame_seq;
       }
     });
 
+    auto stop_renderer = [&] {
+      {
+        std::lock_guard lock(mutex);
+        stop = true;
+      }
+      wake.notify_all();
+      renderer_thread.join();
+    };
     const double seconds = cli.IsSet("seconds") ? cli.GetDouble("seconds") : -1;
     uint8_t buffer[512];
     uint64_t published_step = UINT64_MAX;
@@ -178,20 +191,10 @@ int main(int argc, char** argv) {
         }
       }
     } catch (...) {
-      {
-        std::lock_guard lock(mutex);
-        stop = true;
-      }
-      wake.notify_all();
-      renderer_thread.join();
+      stop_renderer();
       throw;
     }
-    {
-      std::lock_guard lock(mutex);
-      stop = true;
-    }
-    wake.notify_all();
-    renderer_thread.join();
+    stop_renderer();
     spdlog::info("twin off ({} wire steps, {} device frames, {} watchdog stops, {} e-stops)",
                  twin->wire_steps(), firmware.counters().frames, firmware.counters().watchdog_stops,
                  firmware.counters().estops);
