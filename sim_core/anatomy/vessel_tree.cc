@@ -291,16 +291,20 @@ bool VesselTree::IsAncestorOrSelf(int ancestor, int branch) const {
   return false;
 }
 
-void VesselTree::Bounds(Vec3* lo, Vec3* hi) const {
+void VesselTree::TubeBounds(bool reachable_only, Vec3* lo, Vec3* hi) const {
   *lo = Vec3::Constant(1e300);
   *hi = Vec3::Constant(-1e300);
-  for (const auto& b : spec_.branches) {
+  for (int branch = 0; branch < static_cast<int>(spec_.branches.size()); ++branch) {
+    const BranchSpec& b = spec_.branches[branch];
     for (size_t k = 0; k < b.points_mm.size(); ++k) {
+      if (reachable_only && !WireCanReach(branch, k)) continue;
       *lo = lo->cwiseMin(b.points_mm[k] - Vec3::Constant(b.radii_mm[k]));
       *hi = hi->cwiseMax(b.points_mm[k] + Vec3::Constant(b.radii_mm[k]));
     }
   }
 }
+
+void VesselTree::Bounds(Vec3* lo, Vec3* hi) const { TubeBounds(false, lo, hi); }
 
 bool VesselTree::WireCanReach(int branch, size_t k) const {
   const BranchSpec& b = spec_.branches[branch];
@@ -311,16 +315,7 @@ bool VesselTree::WireCanReach(int branch, size_t k) const {
 }
 
 void VesselTree::ReachableBounds(Vec3* lo, Vec3* hi) const {
-  *lo = Vec3::Constant(1e300);
-  *hi = Vec3::Constant(-1e300);
-  for (int branch = 0; branch < static_cast<int>(spec_.branches.size()); ++branch) {
-    const BranchSpec& b = spec_.branches[branch];
-    for (size_t k = 0; k < b.points_mm.size(); ++k) {
-      if (!WireCanReach(branch, k)) continue;
-      *lo = lo->cwiseMin(b.points_mm[k] - Vec3::Constant(b.radii_mm[k]));
-      *hi = hi->cwiseMax(b.points_mm[k] + Vec3::Constant(b.radii_mm[k]));
-    }
-  }
+  TubeBounds(true, lo, hi);
   // The insertion point itself, should every point of its branch lie behind it.
   *lo = lo->cwiseMin(spec_.insertion.point_mm);
   *hi = hi->cwiseMax(spec_.insertion.point_mm);

@@ -113,6 +113,8 @@ class VesselTree {
   Vec3 PointAlong(int branch, double s_mm) const;
 
  private:
+  // Bounding box of the tubes (points +- radius), of all or only of those WireCanReach.
+  void TubeBounds(bool reachable_only, Vec3* lo_mm, Vec3* hi_mm) const;
   // The best tube of one branch (set-up checks).
   LumenQuery QueryBranch(int branch, const Vec3& p_mm) const;
   // True if no point of the segment's tube can have a margin above margin_mm at p.
