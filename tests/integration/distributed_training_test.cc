@@ -31,7 +31,6 @@ using namespace std::chrono_literals;
 namespace t = gw::testing;
 namespace wire = gw::rl::v2;
 
-std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + name; }
 std::string Source(const std::string& rel) {
   const char* s = std::getenv("GWNAV_SOURCE_DIR");
   return std::string(s ? s : ".") + "/" + rel;
@@ -102,15 +101,17 @@ class DistributedTraining : public ::testing::Test {
 
   std::unique_ptr<t::ChildProcess> StartLearner(bool resume, const std::string& log) {
     return std::make_unique<t::ChildProcess>(
-        std::vector<std::string>{Bin("gw-learner"), "--config", dir_ + "/learner.pbtxt", "--domain",
-                                 std::to_string(t::TestDomain()), resume ? "--resume" : "--run-dir",
-                                 run_, "--progress-period-s", "1"},
+        std::vector<std::string>{t::Executable("gw-learner"), "--config", dir_ + "/learner.pbtxt",
+                                 "--domain", std::to_string(t::TestDomain()),
+                                 resume ? "--resume" : "--run-dir", run_, "--progress-period-s",
+                                 "1"},
         dir_ + "/" + log);
   }
   std::unique_ptr<t::ChildProcess> StartActor(int id, const std::string& log) {
     return std::make_unique<t::ChildProcess>(
-        std::vector<std::string>{Bin("gw-actor"), "--config", dir_ + "/actor.pbtxt", "--domain",
-                                 std::to_string(t::TestDomain()), "--actor-id", std::to_string(id)},
+        std::vector<std::string>{t::Executable("gw-actor"), "--config", dir_ + "/actor.pbtxt",
+                                 "--domain", std::to_string(t::TestDomain()), "--actor-id",
+                                 std::to_string(id)},
         dir_ + "/" + log);
   }
   void Poll() {
@@ -305,8 +306,9 @@ TEST_F(DistributedTraining, AnActorOfAnotherTaskIsRefusedAndNamed) {
   auto eval_reader = participant_->MakeReader<wire::EvalResult>();
   auto same = StartActor(0, "same_task_actor.log");
   auto different = std::make_unique<t::ChildProcess>(
-      std::vector<std::string>{Bin("gw-actor"), "--config", dir_ + "/other_task_actor.pbtxt",
-                               "--domain", std::to_string(t::TestDomain()), "--actor-id", "1"},
+      std::vector<std::string>{t::Executable("gw-actor"), "--config",
+                               dir_ + "/other_task_actor.pbtxt", "--domain",
+                               std::to_string(t::TestDomain()), "--actor-id", "1"},
       dir_ + "/other_task_actor.log");
   auto learner = StartLearner(false, "learner.log");
 

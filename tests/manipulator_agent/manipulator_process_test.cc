@@ -12,6 +12,7 @@
 
 #include "idl/dds/participant.h"
 #include "tests/support/child_process.h"
+#include "tests/support/edited_config.h"
 #include "tests/support/test_participant.h"
 
 namespace {
@@ -20,8 +21,6 @@ namespace t = gw::testing;
 namespace tb = gw::tb::v2;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + name; }
 
 std::string WaitForPath(const std::string& file) {
   const auto deadline = Clock::now() + 10s;
@@ -50,12 +49,12 @@ class ManipulatorProcess : public ::testing::Test {
   void StartBoth(const std::vector<std::string>& emulator_flags = {}, bool simulated = false,
                  bool linked = false) {
     dir_ = t::MakeTempDir("manipulator_process");
-    std::vector<std::string> manipulator = {Bin("gw-manipulator"), "--domain",
+    std::vector<std::string> manipulator = {t::Executable("gw-manipulator"), "--domain",
                                             std::to_string(t::TestDomain())};
     if (simulated) {
       manipulator.insert(manipulator.end(), {"--backend", "simulated"});
     } else {
-      std::vector<std::string> emu = {Bin("gw-device-emu"), "--path-file", dir_ + "/pty",
+      std::vector<std::string> emu = {t::Executable("gw-device-emu"), "--path-file", dir_ + "/pty",
                                       "--seconds", "90"};
       emu.insert(emu.end(), emulator_flags.begin(), emulator_flags.end());
       if (linked) emu.insert(emu.end(), {"--link", port()});
@@ -65,13 +64,8 @@ class ManipulatorProcess : public ::testing::Test {
       manipulator.insert(manipulator.end(), {"--serial-device", linked ? port() : pty});
     }
     if (!config_edit_.first.empty()) {
-      // The default config with one line changed.
-      std::ifstream in(t::ExecutableDir() + "/../share/gwnav/config/manipulator_agent.pbtxt");
-      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      const size_t at = text.find(config_edit_.first);
-      ASSERT_NE(at, std::string::npos) << config_edit_.first;
-      text.replace(at, config_edit_.first.size(), config_edit_.second);
-      std::ofstream(dir_ + "/manipulator_agent.pbtxt") << text;
+      t::WriteDefaultConfigWith("manipulator_agent", config_edit_.first, config_edit_.second,
+                                dir_ + "/manipulator_agent.pbtxt");
       manipulator.insert(manipulator.end(), {"--config", dir_ + "/manipulator_agent.pbtxt"});
     }
     manipulator_ = std::make_unique<t::ChildProcess>(manipulator, dir_ + "/manipulator.log");
@@ -255,8 +249,8 @@ TEST_F(ManipulatorProcess, LostTrackingStopsThePolicyAndTravelEndsAtItsLimit) {
 // bound, counted from the kill (its last command was at most 50 ms earlier).
 TEST_F(ManipulatorProcess, AKilledPolicyProcessEndsInAStop) {
   StartBoth();
-  t::ChildProcess policy({Bin("gw-wire-peer"), "drive", "--domain", std::to_string(t::TestDomain()),
-                          "--mm-s", "5", "--seconds", "60"},
+  t::ChildProcess policy({t::Executable("gw-wire-peer"), "drive", "--domain",
+                          std::to_string(t::TestDomain()), "--mm-s", "5", "--seconds", "60"},
                          dir_ + "/policy.log");
   ASSERT_TRUE(policy.WaitForOutput("driving", 30s)) << policy.Output();
   ASSERT_GE(Until(3.0,
@@ -326,7 +320,7 @@ TEST_F(ManipulatorProcess, ADeviceThatDisappearsIsAFaultUntilReArmed) {
   const tb::ManipulatorState gone = Watch(1.2);
   EXPECT_EQ(gone.mode(), tb::MANIPULATOR_FAULT) << manipulator_->Output();
 
-  t::ChildProcess replugged({Bin("gw-device-emu"), "--link", port(), "--seconds", "60"},
+  t::ChildProcess replugged({t::Executable("gw-device-emu"), "--link", port(), "--seconds", "60"},
                             dir_ + "/emu2.log");
   ASSERT_GE(Until(5.0,
                   [](const tb::ManipulatorState& st) {

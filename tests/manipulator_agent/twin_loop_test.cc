@@ -23,8 +23,6 @@ namespace tb = gw::tb::v2;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-std::string Bin(const std::string& name) { return t::ExecutableDir() + "/" + name; }
-
 class TwinLoop : public ::testing::Test {
  protected:
   TwinLoop()
@@ -73,13 +71,14 @@ class TwinLoop : public ::testing::Test {
 TEST_F(TwinLoop, TheTrackedTipFollowsTheCommandsAndEveryFailureStopsTheWire) {
   const std::string dir = t::MakeTempDir("twin_loop");
   const std::string domain = std::to_string(t::TestDomain());
-  t::ChildProcess twin({Bin("gw-twin"), "--domain", domain, "--link", dir + "/port", "--run-dir",
-                        dir, "--seconds", "120"},
+  t::ChildProcess twin({t::Executable("gw-twin"), "--domain", domain, "--link", dir + "/port",
+                        "--run-dir", dir, "--seconds", "120"},
                        dir + "/twin.log");
   ASSERT_TRUE(twin.WaitForOutput("FluoroFrame", 20s)) << twin.Output();
-  t::ChildProcess tracker({Bin("gw-tracker"), "run", "--domain", domain}, dir + "/tracker.log");
+  t::ChildProcess tracker({t::Executable("gw-tracker"), "run", "--domain", domain},
+                          dir + "/tracker.log");
   t::ChildProcess manipulator(
-      {Bin("gw-manipulator"), "--domain", domain, "--serial-device", dir + "/port"},
+      {t::Executable("gw-manipulator"), "--domain", domain, "--serial-device", dir + "/port"},
       dir + "/manipulator.log");
   ASSERT_TRUE(states_.WaitForMatchedWriters(1, 20s)) << manipulator.Output();
   ASSERT_TRUE(commands_.WaitForMatchedReaders(1, 20s));

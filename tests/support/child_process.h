@@ -37,6 +37,8 @@ class ChildProcess {
 
 // Folder of the running executable (build/bin).
 std::string ExecutableDir();
+// A gwnav executable beside it (build/bin/NAME).
+inline std::string Executable(const std::string& name) { return ExecutableDir() + "/" + name; }
 
 // The DDS domain CTest gave this test (GWNAV_TEST_DOMAIN), unique per test executable.
 int TestDomain();

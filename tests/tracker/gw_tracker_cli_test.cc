@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "tests/support/child_process.h"
+#include "tests/support/edited_config.h"
 #include "tests/tracker/analytic_frames.h"
 
 namespace {
@@ -87,12 +88,9 @@ TEST(GwTrackerCli, BadRecordingsExitWithCodeTwoAndSayWhy) {
 TEST(GwTrackerCli, AnInsertionPixelOffTheVesselsIsAConfigError) {
   const std::string dir = t::MakeTempDir("gw_tracker_cli_insertion");
   WriteFrames(dir + "/frames", 1);
-  std::ifstream in(t::ExecutableDir() + "/../share/gwnav/config/tracker.pbtxt");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string line = "insertion_v_px: 749.34";
-  ASSERT_NE(text.find(line), std::string::npos);
-  text.replace(text.find(line), line.size(), "insertion_v_px: 331.82");  // the 512 px detector's
-  std::ofstream(dir + "/tracker.pbtxt") << text;
+  t::WriteDefaultConfigWith("tracker", "insertion_v_px: 749.34",
+                            "insertion_v_px: 331.82",  // the 512 px detector's
+                            dir + "/tracker.pbtxt");
   t::ChildProcess run({GwTracker(), "--config", dir + "/tracker.pbtxt", "run", "--frames",
                        dir + "/frames", "--domain", std::to_string(t::TestDomain())},
                       dir + "/run.log");
