@@ -28,5 +28,5 @@ foreach(config IN LISTS default_configs)
 endforeach()
 
 add_executable(gw-config tools/gw_config_main.cc)
-target_link_libraries(gw-config PRIVATE runtime learning actor_simulated tracker manipulator_agent)
+target_link_libraries(gw-config PRIVATE runtime learning actor_simulated tracker manipulator_agent manipulator_twin)
 target_compile_options(gw-config PRIVATE ${GWNAV_WARNINGS})

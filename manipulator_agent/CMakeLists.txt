@@ -5,7 +5,8 @@
 #   manipulator_device    the device side: motion models, the firmware logic, the pty it serves on
 #   manipulator_backend   the host's device link: serial port, in-process device, protocol client
 #   manipulator_node      the gw-manipulator process on the DDS domain
-#   manipulator_twin      the digital twin's motion model: the carriage driving sim_core's wire
+#   manipulator_twin      the digital twin's motion model: the carriage driving sim_core's wire,
+#                         and its sim-to-real gaps
 #   gw-manipulator, gw-device-emu, gw-teleop, gw-twin   the executables
 add_library(manipulator_agent STATIC manipulator_agent_config.cc)
 target_include_directories(manipulator_agent PUBLIC ${CMAKE_SOURCE_DIR})
@@ -58,7 +59,7 @@ add_executable(gw-teleop tools/gw_teleop_main.cc)
 target_link_libraries(gw-teleop PRIVATE manipulator_node runtime)
 target_compile_options(gw-teleop PRIVATE ${GWNAV_WARNINGS})
 
-add_library(manipulator_twin STATIC twin/twin_motion_model.cc)
+add_library(manipulator_twin STATIC twin/twin_gaps.cc twin/twin_motion_model.cc)
 target_include_directories(manipulator_twin PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(manipulator_twin PUBLIC manipulator_device sim_physics)
 target_compile_options(manipulator_twin PRIVATE ${GWNAV_WARNINGS})

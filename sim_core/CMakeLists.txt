@@ -14,6 +14,7 @@ add_library(sim_anatomy STATIC
   anatomy/json.cc
   anatomy/porcine_liver.cc
   anatomy/vessel_file.cc
+  anatomy/vessel_perturbation.cc
   anatomy/vessel_tree.cc)
 target_include_directories(sim_anatomy PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(sim_anatomy PUBLIC Eigen3::Eigen)

@@ -16,15 +16,6 @@ namespace {
 
 using gw::learner::EpisodeOutcome;
 
-void Accumulate(const BranchEvaluation& from, BranchEvaluation* to) {
-  to->episodes += from.episodes;
-  for (int k = 0; k < gw::learner::kOutcomeCount; ++k) to->outcomes[k] += from.outcomes[k];
-  to->times_to_target_s.insert(to->times_to_target_s.end(), from.times_to_target_s.begin(),
-                               from.times_to_target_s.end());
-  to->rotation_sign_changes += from.rotation_sign_changes;
-  to->episode_seconds += from.episode_seconds;
-}
-
 }  // namespace
 
 double BranchEvaluation::mean_time_to_target_s() const {
@@ -48,20 +39,12 @@ std::vector<int> MainBranches(const gw::sim::VesselTree& vessel) {
   return mains;
 }
 
-EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* policy,
-                                int targets_per_branch, uint64_t seed,
-                                const std::function<void(int, int)>& progress) {
-  const gw::sim::VesselTree& vessel = task->vessel();
-  EvaluationReport report;
-  report.policy_version = policy->version();
+std::vector<EvaluationTarget> DrawEvaluationTargets(const gw::sim::VesselTree& vessel,
+                                                    int targets_per_branch, uint64_t seed) {
   const std::vector<int> mains = MainBranches(vessel);
   std::mt19937_64 rng(seed);
-  const int total = targets_per_branch * static_cast<int>(mains.size());
-  const double period_s = task->control_period_s();
-  int done = 0;
+  std::vector<EvaluationTarget> targets;
   for (size_t m = 0; m < mains.size(); ++m) {
-    BranchEvaluation branch;
-    branch.main_branch = vessel.branches()[mains[m]].name;
     // Navigable branches of this subtree, weighted by centreline length.
     std::vector<int> subtree;
     std::vector<double> cumulative;
@@ -77,39 +60,75 @@ EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* polic
       size_t k = 0;
       while (k + 1 < cumulative.size() && cumulative[k] < s) ++k;
       const double before = k == 0 ? 0.0 : cumulative[k - 1];
-      const Eigen::Vector3d target = vessel.PointAlong(subtree[k], s - before);
-      GoalStep step = task->ResetWithTarget(target, subtree[k]);
-      EvaluatedTrajectory trajectory;
-      trajectory.main_branch = static_cast<int>(m);
-      trajectory.target_mm = target;
-      trajectory.tip_mm.push_back(task->frame().tip_mm);
-      float last_rotation = 0;
-      while (!step.done) {
-        const gw::learner::VectorF& a = policy->Act(*step.observation, task->goal_input());
-        if (a[0] != 0 && last_rotation != 0 && (a[0] > 0) != (last_rotation > 0)) {
-          ++branch.rotation_sign_changes;
-        }
-        if (a[0] != 0) last_rotation = a[0];
-        step = task->Step(a);
-        trajectory.tip_mm.push_back(task->frame().tip_mm);
-      }
-      trajectory.outcome = task->outcome();
-      trajectory.target_branch = subtree[k];
-      trajectory.steps = task->steps();
-      trajectory.duration_s = task->steps() * period_s;
-      ++branch.episodes;
-      ++branch.outcomes[static_cast<int>(task->outcome())];
-      branch.episode_seconds += task->steps() * period_s;
-      if (task->outcome() == EpisodeOutcome::kSuccess) {
-        branch.times_to_target_s.push_back(task->steps() * period_s);
-      }
-      report.trajectories.push_back(std::move(trajectory));
-      if (progress) progress(++done, total);
+      targets.push_back(
+          {static_cast<int>(m), subtree[k], vessel.PointAlong(subtree[k], s - before)});
     }
-    Accumulate(branch, &report.overall);
-    report.branches.push_back(std::move(branch));
+  }
+  return targets;
+}
+
+EvaluationReport EmptyReport(const gw::sim::VesselTree& vessel, int64_t policy_version) {
+  EvaluationReport report;
+  report.policy_version = policy_version;
+  for (const int b : MainBranches(vessel)) {
+    report.branches.emplace_back();
+    report.branches.back().main_branch = vessel.branches()[b].name;
   }
   report.overall.main_branch = "all";
+  return report;
+}
+
+void RecordEpisode(EvaluatedTrajectory trajectory, int rotation_sign_changes,
+                   EvaluationReport* report) {
+  if (trajectory.main_branch < 0 ||
+      trajectory.main_branch >= static_cast<int>(report->branches.size()))
+    throw std::invalid_argument("RecordEpisode: no main branch " +
+                                std::to_string(trajectory.main_branch));
+  for (BranchEvaluation* row : {&report->branches[trajectory.main_branch], &report->overall}) {
+    ++row->episodes;
+    ++row->outcomes[static_cast<int>(trajectory.outcome)];
+    row->episode_seconds += trajectory.duration_s;
+    row->rotation_sign_changes += rotation_sign_changes;
+    if (trajectory.outcome == EpisodeOutcome::kSuccess) {
+      row->times_to_target_s.push_back(trajectory.duration_s);
+    }
+  }
+  report->trajectories.push_back(std::move(trajectory));
+}
+
+EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* policy,
+                                int targets_per_branch, uint64_t seed,
+                                const std::function<void(int, int)>& progress) {
+  const gw::sim::VesselTree& vessel = task->vessel();
+  EvaluationReport report = EmptyReport(vessel, policy->version());
+  const std::vector<EvaluationTarget> targets =
+      DrawEvaluationTargets(vessel, targets_per_branch, seed);
+  const double period_s = task->control_period_s();
+  int done = 0;
+  for (const EvaluationTarget& target : targets) {
+    GoalStep step = task->ResetWithTarget(target.point_mm, target.target_branch);
+    EvaluatedTrajectory trajectory;
+    trajectory.main_branch = target.main_branch;
+    trajectory.target_branch = target.target_branch;
+    trajectory.target_mm = target.point_mm;
+    trajectory.tip_mm.push_back(task->frame().tip_mm);
+    int rotation_sign_changes = 0;
+    float last_rotation = 0;
+    while (!step.done) {
+      const gw::learner::VectorF& a = policy->Act(*step.observation, task->goal_input());
+      if (a[0] != 0 && last_rotation != 0 && (a[0] > 0) != (last_rotation > 0)) {
+        ++rotation_sign_changes;
+      }
+      if (a[0] != 0) last_rotation = a[0];
+      step = task->Step(a);
+      trajectory.tip_mm.push_back(task->frame().tip_mm);
+    }
+    trajectory.outcome = task->outcome();
+    trajectory.steps = task->steps();
+    trajectory.duration_s = task->steps() * period_s;
+    RecordEpisode(std::move(trajectory), rotation_sign_changes, &report);
+    if (progress) progress(++done, static_cast<int>(targets.size()));
+  }
   return report;
 }
 

@@ -51,6 +51,25 @@ struct EvaluationReport {
 // The main branches of a vessel tree (see above), by branch index.
 std::vector<int> MainBranches(const gw::sim::VesselTree& vessel);
 
+// One evaluation target: a point on a navigable centreline, with its branch and main branch.
+struct EvaluationTarget {
+  int main_branch = -1;    // index into MainBranches(vessel) (and EvaluationReport::branches)
+  int target_branch = -1;  // vessel branch holding the point
+  Eigen::Vector3d point_mm = Eigen::Vector3d::Zero();
+};
+
+// targets_per_branch targets per main branch, main branch by main branch, each drawn uniformly
+// along the navigable centrelines of its subtree; the same seed gives the same targets (gw-eval
+// and gw-testbench evaluate on the same ones).
+std::vector<EvaluationTarget> DrawEvaluationTargets(const gw::sim::VesselTree& vessel,
+                                                    int targets_per_branch, uint64_t seed);
+
+// A report with one empty row per main branch, for RecordEpisode.
+EvaluationReport EmptyReport(const gw::sim::VesselTree& vessel, int64_t policy_version);
+// Adds one finished episode (trajectory.main_branch names its row) to its row and to overall.
+void RecordEpisode(EvaluatedTrajectory trajectory, int rotation_sign_changes,
+                   EvaluationReport* report);
+
 // Runs targets_per_branch episodes per main branch; progress(done, total) after each.
 EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* policy,
                                 int targets_per_branch, uint64_t seed,

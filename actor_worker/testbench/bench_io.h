@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,7 +17,8 @@ namespace gw::actor {
 // One TrackingPoints, as the environment needs it.
 struct TrackedFrame {
   uint64_t frame_seq = 0;
-  double stamp_s = 0;  // acquisition time (epoch seconds)
+  double stamp_s = 0;     // acquisition time (epoch seconds)
+  double received_s = 0;  // when the testbench took it (epoch seconds)
   bool tip_valid = false;
   std::string reason;                            // why tip_valid is false
   std::vector<Eigen::Vector2d> points_image_mm;  // (x, z) rel. insertion, tip first
@@ -42,6 +44,13 @@ class BenchIo {
   virtual std::optional<BenchDeviceState> State() = 0;
   virtual void SendVelocity(double translation_mm_s, double rotation_rad_s) = 0;
   virtual void SendHome() = 0;
+  // The fluoroscopy frame `frame_seq` as it came (for the episode videos), if the bench still
+  // holds it. May be called from another thread than the rest.
+  virtual bool CopyImage(uint64_t frame_seq, cv::Mat* image) {
+    (void)frame_seq;
+    (void)image;
+    return false;
+  }
 };
 
 }  // namespace gw::actor

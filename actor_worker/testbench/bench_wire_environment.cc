@@ -49,32 +49,45 @@ void BenchWireEnvironment::NextValidFrame() {
       throw EnvironmentError("the manipulator does not execute the policy's commands (" +
                              state->mode + ")");
     }
-    if (frame->tip_valid) {
-      if (frame->points_world_mm.empty())
-        throw EnvironmentError(
-            "the tracker reports no back-projected points: give it the vessel (tracker config "
-            "'vessel'), success is judged in 3-D");
+    if (frame->tip_valid && !frame->points_world_mm.empty()) {
       last_ = *frame;
+      ever_back_projected_ = true;
       return;
     }
+    // A tip the tracker could not place on the vessel counts as not tracked: success is judged
+    // in 3-D. A tracker that never places one has no vessel model, which the error says.
+    std::string reason = frame->tip_valid ? "no back-projection onto the vessel" : frame->reason;
+    if (frame->tip_valid && !ever_back_projected_)
+      reason += " (does the tracker have the vessel? tracker config 'vessel')";
     // Lost tracking is timed on the frames' own clock, as the tracker saw it.
     if (invalid_since_s < 0) invalid_since_s = frame->stamp_s;
     if (frame->stamp_s - invalid_since_s > settings_.lost_tracking_s)
       throw EnvironmentError("tracking lost for " + Seconds(frame->stamp_s - invalid_since_s) +
-                             ": " + frame->reason);
+                             ": " + reason);
   }
 }
 
 void BenchWireEnvironment::Fill() {
+  const Eigen::Vector3d previous_tip_mm = frame_.tip_mm;
+  const double previous_inserted_mm = frame_.inserted_mm;
   frame_.t_s = last_.stamp_s - episode_start_stamp_s_;
   frame_.tracking_image_mm = last_.points_image_mm;
   frame_.tip_mm = last_.points_world_mm.front();
   frame_.tip_branch = vessel_.BranchIndex(last_.tip_branch);
-  frame_.entangled = false;
   if (const std::optional<BenchDeviceState> state = io_->State()) {
     frame_.inserted_mm = settings_.wire_at_home_mm + state->inserted_mm;
     frame_.base_angle_rad = state->rotation_rad - reset_rotation_rad_;
   }
+  const double advance_mm = frame_.inserted_mm - previous_inserted_mm;
+  const double tip_advance_mm = (frame_.tip_mm - previous_tip_mm).norm();
+  if (advance_mm > settings_.stall_min_advance_mm &&
+      tip_advance_mm < settings_.stall_tip_fraction * advance_mm) {
+    ++stalled_steps_;
+  } else if (advance_mm > settings_.stall_min_advance_mm || advance_mm < 0) {
+    stalled_steps_ = 0;
+  }
+  // Once entangled, the episode's verdict stays (as the simulator's task keeps it).
+  frame_.entangled = frame_.entangled || stalled_steps_ >= settings_.stall_steps;
 }
 
 const WireFrame& BenchWireEnvironment::Reset() {
@@ -82,7 +95,7 @@ const WireFrame& BenchWireEnvironment::Reset() {
   // manipulator's watchdog fed); half the task's speeds, a proportional approach.
   const double target_mm = settings_.start_inserted_mm - settings_.wire_at_home_mm;
   double waited_s = 0;
-  while (true) {
+  while (settings_.return_to_start) {
     const std::optional<BenchDeviceState> state = io_->State();
     if (state) {
       const double dx = target_mm - state->inserted_mm;
@@ -111,10 +124,20 @@ const WireFrame& BenchWireEnvironment::Reset() {
                              Seconds(settings_.reset_timeout_s));
   }
   io_->SendVelocity(0, 0);
+  if (!settings_.return_to_start) {
+    const std::optional<BenchDeviceState> state = io_->State();
+    if (!state) throw EnvironmentError("no manipulator state: is gw-manipulator running?");
+    reset_rotation_rad_ = state->rotation_rad;
+  }
   NextValidFrame();
   episode_start_stamp_s_ = last_.stamp_s;
+  stalled_steps_ = 0;
+  frame_.entangled = false;
   Fill();
   frame_.t_s = 0;
+  // The first frame of an episode is its reference: nothing has stalled yet.
+  stalled_steps_ = 0;
+  frame_.entangled = false;
   return frame_;
 }
 
@@ -123,6 +146,8 @@ const WireFrame& BenchWireEnvironment::Step(const gw::sim::Action& action) {
                               settings_.limits.max_translation_mm_s);
   const double w = std::clamp(action.rotation_rad_s, -settings_.limits.max_rotation_rad_s,
                               settings_.limits.max_rotation_rad_s);
+  command_sent_s_ =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   io_->SendVelocity(std::isfinite(v) ? v : 0, std::isfinite(w) ? w : 0);
   NextValidFrame();
   Fill();

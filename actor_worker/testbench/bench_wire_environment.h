@@ -5,16 +5,24 @@
 // returns with the next valid frame after it (the tracker's real delay, not a simulated one).
 // The frame's points are the tracker's, relative to the insertion point on the image plane as in
 // simulation; the 3-D tip is the tracker's back-projection onto the registered vessel, and the
-// branch the one it names. A frame without a valid tip is waited through (the manipulator
-// stops the wire by itself on lost tracking); no valid tip for `lost_tracking_s` ends the
+// branch the one it names. A frame without a valid, back-projected tip is waited through (the
+// manipulator stops the wire by itself on lost tracking); none for `lost_tracking_s` ends the
 // episode with an EnvironmentError, as does a manipulator that does not execute the policy's
 // commands (FAULT, e-stop, an operator in control).
 //
 // Reset brings the wire back to the start by itself: retract to start_inserted_mm and turn the
 // base back to its encoder's 0 (every turn undone, as the simulator starts untwisted) with
-// bounded velocity commands, then wait for a valid frame. Entanglement is not
-// observable from one projection of the tracked points; `entangled` stays false (the outcome is
-// then a timeout, which the report shows against the twin's ground truth).
+// bounded velocity commands, then wait for a valid frame. With return_to_start off (an operator
+// repositioned the wire and confirmed), Reset moves nothing and the episode starts where the
+// wire is, its base angle counted from there.
+//
+// Entanglement, from what the bench sees: the simulator's stall rule on the manipulator's
+// encoder and the back-projected tip. A step whose insertion advanced by more than
+// stall_min_advance_mm while the tip moved less than stall_tip_fraction of it counts as stalled,
+// a step that advanced (or retracted) without stalling resets the count, and stall_steps stalled
+// steps in a row are an entanglement. The simulator's other signs (a fold, the wire touching
+// itself) need the whole wire in 3-D, which one projection of the tracked points does not give;
+// the report sets the twin's ground truth beside these verdicts.
 #pragma once
 
 #include <memory>
@@ -36,6 +44,11 @@ struct BenchSettings {
   double lost_tracking_s = 2.0;  // no valid tip for this long: the episode ends
   double reset_timeout_s = 60;   // the return to the start must take less
   double reset_tolerance_mm = 0.5, reset_tolerance_rad = 0.05;
+  bool return_to_start = true;
+  // The stall rule (sim_core/physics/simulator.cc uses the same numbers).
+  double stall_min_advance_mm = 0.3;
+  double stall_tip_fraction = 0.1;
+  int stall_steps = 8;
 };
 
 class BenchWireEnvironment : public WireEnvironment {
@@ -52,8 +65,12 @@ class BenchWireEnvironment : public WireEnvironment {
   const WireFrame& Reset() override;
   const WireFrame& Step(const gw::sim::Action& action) override;
 
-  // The newest frame's acquisition stamp, for the testbench's per-step records.
+  // The newest valid frame, and when the last Step sent its command (epoch seconds), for the
+  // testbench's per-step records.
   const TrackedFrame& last_frame() const { return last_; }
+  double command_sent_s() const { return command_sent_s_; }
+  // Stops the wire (a zero velocity; the manipulator's watchdog would stop it too).
+  void Stop() { io_->SendVelocity(0, 0); }
 
  private:
   // Waits for the next valid frame; throws EnvironmentError after lost_tracking_s, or when the
@@ -71,6 +88,9 @@ class BenchWireEnvironment : public WireEnvironment {
   WireFrame frame_;
   double episode_start_stamp_s_ = 0;
   double reset_rotation_rad_ = 0;
+  int stalled_steps_ = 0;
+  double command_sent_s_ = 0;
+  bool ever_back_projected_ = false;
 };
 
 }  // namespace gw::actor

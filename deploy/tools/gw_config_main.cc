@@ -14,6 +14,7 @@
 #include "deploy/runtime/run_main.h"
 #include "learner/learning/learner_config.h"
 #include "manipulator_agent/manipulator_agent_config.h"
+#include "manipulator_agent/twin/twin_gaps.h"
 #include "tracker/core/tracker_config.h"
 
 namespace {
@@ -42,6 +43,8 @@ const std::map<std::string, Role>& Roles() {
       {"tracker", MakeRole<gw::config::TrackerConfig, gw::tracker::CheckTrackerConfig>()},
       {"manipulator_agent", MakeRole<gw::config::ManipulatorAgentConfig,
                                      gw::manipulator::CheckManipulatorAgentConfig>()},
+      // The digital twin's gaps; its default is the ideal preset, twin_bench.pbtxt the other.
+      {"twin", MakeRole<gw::config::TwinConfig, gw::manipulator::CheckTwinConfig>()},
   };
   return roles;
 }

@@ -2,7 +2,7 @@
 # protoc runs with the repository root as import path, so imports read "idl/config/x.proto"
 # and generated headers are included as "idl/config/x.pb.h".
 set(GWNAV_PROTO_OUT ${CMAKE_BINARY_DIR}/proto_gen)
-set(config_protos bounds dds task sim learner actor_worker tracker manipulator_agent)
+set(config_protos bounds dds task sim learner actor_worker tracker manipulator_agent twin)
 set(config_proto_sources)
 foreach(name IN LISTS config_protos)
   set(proto ${CMAKE_CURRENT_SOURCE_DIR}/${name}.proto)

@@ -28,6 +28,11 @@ struct TopicDescriptor {
 template <class T>
 const TopicDescriptor& TopicFor();
 
+// EpisodeChunks of testbench episodes (gw-testbench --stream-to-learner): the EpisodeChunk type
+// and profiles on a topic of their own, so a learner keeps bench experience apart from the
+// simulated actors' (its own assembler, its own counts).
+inline constexpr std::string_view kBenchEpisodeChunkTopic = "gw/rl/BenchEpisodeChunk";
+
 // Profile of the best-effort reader a monitor uses for any topic.
 inline constexpr std::string_view kMonitorReaderProfile = "monitor_reader";
 

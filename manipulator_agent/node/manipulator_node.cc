@@ -90,8 +90,8 @@ void RunManipulatorNode(const ManipulatorNodeOptions& options) {
   const gw::deploy::RealtimeResult realtime =
       gw::deploy::RequestRealtimeScheduling(config.realtime_priority());
   if (!realtime.refused.empty())
-    spdlog::warn("real-time scheduling refused ({}); running under the normal scheduler",
-                 realtime.refused);
+    spdlog::warn("real-time scheduling: {} refused; {}", realtime.refused,
+                 realtime.scheduled ? "SCHED_FIFO granted" : "running under the normal scheduler");
   gw::dds::Participant participant(gw::dds::ParticipantOptionsFor(config.dds(), "manipulator"));
   auto commands = participant.MakeReader<tb::ManipulatorCommand>();
   auto tracking = participant.MakeReader<tb::TrackingPoints>();

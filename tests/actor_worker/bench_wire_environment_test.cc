@@ -38,6 +38,12 @@ class SimulatedBench : public BenchIo {
     }
     f.points_image_mm = out.tracking_image_mm;
     if (back_projected_) f.points_world_mm = out.tracking_mm;
+    // A tip that stands (a wire buckling behind it) while the insertion grows.
+    if (frozen_tip_ && !held_.points_world_mm.empty()) {
+      f.points_image_mm = held_.points_image_mm;
+      f.points_world_mm = held_.points_world_mm;
+    }
+    held_ = f;
     f.tip_branch = out.tip_branch >= 0 ? vessel_.branches()[out.tip_branch].name : "";
     return f;
   }
@@ -55,9 +61,10 @@ class SimulatedBench : public BenchIo {
 
   gw::sim::Simulator& simulator() { return simulator_; }
   int invalid_frames_ = 0;
-  bool moving_allowed_ = true, back_projected_ = true, silent_ = false;
+  bool moving_allowed_ = true, back_projected_ = true, silent_ = false, frozen_tip_ = false;
 
  private:
+  TrackedFrame held_;
   const gw::sim::VesselTree& vessel_;
   gw::sim::Simulator simulator_;
   double period_s_;
@@ -135,6 +142,50 @@ TEST(BenchWireEnvironment, ResetBringsTheWireBackToTheStartUntwisted) {
   EXPECT_NEAR(start.inserted_mm, 25, 0.5 + 1e-9);
 }
 
+TEST(BenchWireEnvironment, AnOperatorsStartMovesNothingAndCountsTheAngleFromThere) {
+  Rig rig;
+  rig.environment->Reset();
+  for (int k = 0; k < 10; ++k) rig.environment->Step({2.0, 8.0});
+  const double inserted_mm = rig.bench.simulator().output().inserted_mm;
+  BenchSettings s;
+  s.control_period_s = rig.period_s;
+  s.limits = rig.limits;
+  s.return_to_start = false;
+  BenchWireEnvironment confirmed(
+      rig.vessel, gw::sim::CArm(gw::sim::CArmFromConfig(rig.sim.imaging(), rig.vessel)), &rig.bench,
+      s);
+  const WireFrame& start = confirmed.Reset();
+  EXPECT_NEAR(rig.bench.simulator().output().inserted_mm, inserted_mm, 0.5);  // not retracted
+  EXPECT_NEAR(start.base_angle_rad, 0, 1e-9);  // the operator's start is the angle's zero
+}
+
+// Entanglement from the bench's own view: the simulator's stall rule on the encoder and the
+// back-projected tip. A tip that stands while the insertion grows for 8 steps is entangled; the
+// same pushing with a tip that moves is not.
+TEST(BenchWireEnvironment, ATipThatStandsWhileTheWireGoesInIsAnEntanglement) {
+  {
+    Rig rig;
+    rig.environment->Reset();
+    bool entangled = false;
+    for (int k = 0; k < 12; ++k) entangled = rig.environment->Step({0, 6.0}).entangled;
+    EXPECT_FALSE(entangled);
+  }
+  Rig rig;
+  rig.environment->Reset();
+  rig.environment->Step({0, 6.0});
+  rig.bench.frozen_tip_ = true;
+  int first_entangled = -1;
+  for (int k = 0; k < 12 && first_entangled < 0; ++k) {
+    if (rig.environment->Step({0, 6.0}).entangled) first_entangled = k;
+  }
+  // Every frozen frame shows the tip of the frame before it: the 8th is the entanglement.
+  EXPECT_EQ(first_entangled, 7);
+  // And it stays entangled for the rest of the episode, even when the tip moves again.
+  rig.bench.frozen_tip_ = false;
+  EXPECT_TRUE(rig.environment->Step({0, 6.0}).entangled);
+  EXPECT_FALSE(rig.environment->Reset().entangled);
+}
+
 TEST(BenchWireEnvironment, TheBenchsFailuresEndTheEpisodeWithTheirReason) {
   auto expect_error = [](Rig& rig, const std::string& words) {
     try {
@@ -161,8 +212,20 @@ TEST(BenchWireEnvironment, TheBenchsFailuresEndTheEpisodeWithTheirReason) {
   {
     Rig rig;
     rig.environment->Reset();
+    rig.bench.back_projected_ = false;  // a tip the tracker cannot place: as if not tracked
+    rig.bench.invalid_frames_ = 0;
+    expect_error(rig, "no back-projection onto the vessel");
+  }
+  {
+    Rig rig;  // a tracker that never back-projects has no vessel model, and is told so
     rig.bench.back_projected_ = false;
-    expect_error(rig, "no back-projected points");
+    try {
+      rig.environment->Reset();
+      ADD_FAILURE() << "no error";
+    } catch (const EnvironmentError& e) {
+      EXPECT_NE(std::string(e.what()).find("tracker config 'vessel'"), std::string::npos)
+          << e.what();
+    }
   }
   {
     Rig rig;

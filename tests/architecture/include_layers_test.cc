@@ -309,6 +309,14 @@ TEST(IncludeLayers, TheLearningMathsAndTheTestbenchSideStayFreeOfWhatTheyMustNot
   const std::set<std::string>& agent = table.reachable.at("manipulator_node");
   EXPECT_EQ(agent.count("manipulator_twin"), 0u) << "the agent reaches the twin";
   EXPECT_EQ(agent.count("sim_physics"), 0u) << "the agent reaches the physics";
+  // The testbench actor runs a policy on a bench: it knows the task and the wire, never a
+  // simulator (the twin is a process of its own on the other side of the bench).
+  for (const char* bench : {"actor_testbench", "actor_bench_node", "actor_bench_tools"}) {
+    EXPECT_EQ(table.reachable.at(bench).count("sim_physics"), 0u)
+        << bench << " reaches the physics";
+    EXPECT_EQ(table.reachable.at(bench).count("manipulator_twin"), 0u)
+        << bench << " reaches the twin";
+  }
   for (const char* bottom : {"runtime", "idl_config"}) {
     for (const std::string& u : table.reachable.at(bottom)) {
       EXPECT_TRUE(u == "runtime" || u == "idl_config") << bottom << " reaches " << u;
