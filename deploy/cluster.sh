@@ -75,51 +75,13 @@ done
 actor_stop_s=20
 learner_stop_s=120
 
-alive() { [[ -n "${1:-}" ]] && kill -0 "$1" 2>/dev/null; }
-# The start time of process $1 in clock ticks since boot (/proc/PID/stat field 22), or "".
-start_time() {
-  local stat
-  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 0
-  stat=${stat##*) }           # the fields after the command name, which may hold spaces
-  set -- $stat
-  printf '%s' "${20}"         # field 22 of the whole line is field 20 after the name
-}
-record_pid() { echo "$1 $(start_time "$1")" > "$2"; }  # record_pid PID FILE
-# The pid a pid file records, if that process still runs and is the one recorded; else "".
-pid_of() {
-  [[ -f "$1" ]] || return 0
-  local pid started
-  read -r pid started < "$1" || true
-  [[ "$pid" =~ ^[0-9]+$ ]] || return 0
-  [[ -n "$started" && "$(start_time "$pid")" == "$started" ]] && printf '%s' "$pid"
-  return 0
-}
+# alive, pid files (record_pid, pid_of), stop_pids, clean_shm: shared with testbench.sh.
+source "$repo_root/deploy/lib/processes.sh"
 
 # ---- down / status / logs: act on a running (or finished) cluster's run dir ----------------
 need_run_dir() {
   [[ -n "$run_dir" ]] || die_usage "$command needs --run-dir D"
   [[ -d "$run_dir/cluster" ]] || { echo "cluster.sh: $run_dir is not a cluster run dir (no cluster/)" >&2; exit 2; }
-}
-
-stop_pids() {  # SIGTERM, wait up to $1 s, then SIGKILL what is left
-  local wait_s=$1; shift
-  local pids=("$@") p
-  for p in "${pids[@]}"; do alive "$p" && kill -TERM "$p" 2>/dev/null || true; done
-  local deadline=$((SECONDS + wait_s))
-  while (( SECONDS < deadline )); do
-    local any=0
-    for p in "${pids[@]}"; do alive "$p" && any=1; done
-    (( any )) || return 0
-    sleep 0.2
-  done
-  for p in "${pids[@]}"; do
-    if alive "$p"; then log "pid $p did not stop in ${wait_s} s: SIGKILL"; kill -KILL "$p" 2>/dev/null || true; fi
-  done
-}
-
-clean_shm() {
-  # Shared-memory segments of crashed participants (Fast DDS's own tool removes only unused ones).
-  if command -v fastdds >/dev/null 2>&1; then fastdds shm clean >/dev/null 2>&1 || true; fi
 }
 
 case "$command" in

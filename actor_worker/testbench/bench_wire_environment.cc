@@ -41,9 +41,14 @@ void BenchWireEnvironment::NextValidFrame() {
   while (true) {
     const std::optional<TrackedFrame> frame = io_->NextFrame(std::chrono::milliseconds(
         static_cast<int64_t>(std::lround(settings_.frame_timeout_s * 1000))));
-    if (!frame)
-      throw EnvironmentError("no tracked frame for " + Seconds(settings_.frame_timeout_s) +
-                             ": the tracker or the bench is gone");
+    if (!frame) {
+      std::string why = "no tracked frame for " + Seconds(settings_.frame_timeout_s) +
+                        ": the tracker or the bench is gone";
+      if (const std::optional<BenchDeviceState> state = io_->State();
+          state && !state->moving_allowed)
+        why += "; the manipulator: " + state->mode;
+      throw EnvironmentError(why);
+    }
     if (const std::optional<BenchDeviceState> state = io_->State();
         state && !state->moving_allowed) {
       throw EnvironmentError("the manipulator does not execute the policy's commands (" +

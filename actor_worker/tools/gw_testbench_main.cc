@@ -233,9 +233,20 @@ int Run(const gw::deploy::CommandLine& cli) {
     for (int attempt = 1; attempt <= kAttemptsPerTarget && !stop; ++attempt) {
       // The bench must execute the policy's commands before an episode starts: after an
       // operator took over, an e-stop or a fault, this waits for it to be given back.
+      // A device that lost its homing (an e-stop, a re-armed fault) and stands idle with
+      // nobody else in control is homed again; the policy's HOME re-arms nothing (operators do).
+      auto last_home = Clock::now() - std::chrono::seconds(10);
       if (!WaitUntil(
               [&] {
                 const auto s = io.State();
+                const auto& raw = io.raw_state();
+                if (s && !s->homed && raw && raw->mode() == gw::tb::v2::MANIPULATOR_IDLE &&
+                    !raw->estop_latched() && !raw->operator_in_control() &&
+                    Clock::now() - last_home > std::chrono::seconds(5)) {
+                  spdlog::info("homing the manipulator again");
+                  io.SendHome();
+                  last_home = Clock::now();
+                }
                 return s && s->moving_allowed;
               },
               wait_s)) {

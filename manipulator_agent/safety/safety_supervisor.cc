@@ -313,6 +313,7 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
   double v = target_translation_mm_s_, w = target_rotation_rad_s_;
   SafetyMode stop_mode = SafetyMode::kIdle;
   std::string reason;
+  bool stop_at_once = false;  // rules 4 and 5: no ramp (see the header, rule 9)
   auto stop_with = [&](SafetyMode mode, std::string why) {
     v = w = 0;
     if (reason.empty()) {
@@ -331,6 +332,7 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
                    1000 * (now_s - last_command_s_));
     }
     stop_with(SafetyMode::kWatchdogStop, "watchdog: no command");
+    stop_at_once = true;
   }
   in_watchdog_stop_ = starved;
   // 5. Tracking loss stops the policy, not an operator (who may need to pull the wire back).
@@ -344,6 +346,7 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
     }
     in_tracking_stop_ = true;
     stop_with(SafetyMode::kIdle, "tracking lost");
+    stop_at_once = true;
   } else {
     in_tracking_stop_ = false;
   }
@@ -363,10 +366,11 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
   if (v > 0) v = std::min(v, towards_max(limits_.max_travel_mm - x));
   if (v < 0) v = std::max(v, -towards_max(x - limits_.min_travel_mm));
   if (reason.empty() && v != target_translation_mm_s_) reason = "travel limit";
-  // 9. Acceleration.
-  output_translation_mm_s_ = Ramp(output_translation_mm_s_, v, a * dt);
+  // 9. Acceleration (a stop of rule 4 or 5 is handed to the device's own braking at once).
+  output_translation_mm_s_ = stop_at_once ? 0.0 : Ramp(output_translation_mm_s_, v, a * dt);
   output_rotation_rad_s_ =
-      Ramp(output_rotation_rad_s_, w, limits_.max_rotation_acceleration_rad_s2 * dt);
+      stop_at_once ? 0.0
+                   : Ramp(output_rotation_rad_s_, w, limits_.max_rotation_acceleration_rad_s2 * dt);
   // The travel rule holds for the ramped set-point too: the ramp never carries past a limit.
   if (output_translation_mm_s_ > 0)
     output_translation_mm_s_ =

@@ -12,10 +12,10 @@
 //      nothing moves until the link is back, an operator re-arms (COMMAND_HOME) and the device
 //      is homed again.
 //   3. Homing: no motion before the device reports homed, after start-up and after any fault.
-//   4. Watchdog: no valid command for watchdog_timeout_s -> decelerate to a stop (mode
-//      WATCHDOG_STOP) until commands resume.
+//   4. Watchdog: no valid command for watchdog_timeout_s -> STOP at once (mode WATCHDOG_STOP)
+//      until commands resume.
 //   5. Tracking loss (stop_on_tracking_loss): TrackingPoints with tip_valid false, or none for
-//      tracking_timeout_s -> stop until tracking is valid again.
+//      tracking_timeout_s -> STOP at once until tracking is valid again.
 //   6. Who commands: an operator's command takes control from the policy at once; the policy's
 //      commands are then ignored (counted) until the operator gives control back
 //      (COMMAND_RELEASE). The policy cannot take control back by itself.
@@ -24,8 +24,11 @@
 //   8. Travel: the inserted length stays within [min_travel_mm, max_travel_mm]: towards a limit
 //      the speed is cut so that the device, decelerating at its limit, stops at the limit;
 //      away from it motion is free.
-//   9. Acceleration: the set-point changes by at most the acceleration limit times the tick, so
-//      every stop above (except the e-stop) is a controlled deceleration.
+//   9. Acceleration: the set-point changes by at most the acceleration limit times the tick:
+//      motion the commander asks for, its stops included, is a controlled ramp. The stops of
+//      rules 4 and 5, whose commander is gone or blind, are not ramped: the device gets STOP
+//      at once and brakes at its own rated deceleration (the e-stop brakes harder still), so
+//      the wire stands within the timeout plus the device's braking time, not a ramp later.
 // The limits are copied once at construction and are const: nothing widens them at run time.
 #pragma once
 

@@ -5,3 +5,9 @@ gwnav_test(gw_train_local_cli_test integration SOURCES gw_train_local_cli_test.c
 add_dependencies(gw_train_local_cli_test gw-train-local gw-eval)
 gwnav_test(bench_wire_environment_test unit SOURCES bench_wire_environment_test.cc
            LIBS actor_testbench actor_worker)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS videoio)
+gwnav_test(testbench_process_test integration SOURCES testbench_process_test.cc
+           LIBS actor_testbench idl opencv_videoio TIMEOUT 300)
+add_dependencies(testbench_process_test gw-testbench gw-twin gw-tracker gw-manipulator)
+gwnav_test(bench_episode_video_test unit SOURCES bench_episode_video_test.cc
+           LIBS actor_testbench opencv_videoio)

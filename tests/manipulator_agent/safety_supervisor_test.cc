@@ -213,8 +213,8 @@ TEST(SafetySupervisor, TheWatchdogStopsWithinItsTimeoutAndCommandsResume) {
   rig.Drive(0.49, CommandKind::kVelocity, 10, 3);
   rig.Send(CommandKind::kVelocity, 10, 3);
   const double last_command_s = rig.now();
-  // Still following until the timeout (0.2 s), then decelerating at 50 mm/s^2: 10 mm/s stops
-  // in 0.2 s, so the set-point is zero 0.4 s after the last command.
+  // Still following until the timeout (0.2 s), then a STOP at once: the commander is gone, the
+  // device brakes at its own rate (a ramp at 50 mm/s^2 would move it for another 0.2 s).
   const double timeout = rig.safety().limits().watchdog_timeout_s;
   ASSERT_EQ(timeout, 0.2);
   double stop_started = -1, stopped_at = -1;
@@ -230,7 +230,8 @@ TEST(SafetySupervisor, TheWatchdogStopsWithinItsTimeoutAndCommandsResume) {
   }
   EXPECT_NEAR(stop_started, timeout + kTick, 0.0101);
   EXPECT_GT(stopped_at, timeout);
-  EXPECT_LE(stopped_at, timeout + 10.0 / 50 + 2 * kTick);
+  EXPECT_NEAR(stopped_at, stop_started, 1e-9);  // the same tick: not ramped
+  EXPECT_EQ(rig.last().action, DeviceAction::kStop);
   EXPECT_EQ(rig.last().mode, SafetyMode::kWatchdogStop);
   EXPECT_EQ(rig.safety().counters().watchdog_stops, 1u);
   // WatchdogDue tells a coarse ticker when to update: past the timeout, until acted on.
@@ -257,6 +258,10 @@ TEST(SafetySupervisor, LostTrackingStopsThePolicyUntilItIsBack) {
   drive(0.3);
   ASSERT_NEAR(rig.last().translation_mm_s, 6, 1e-9);
   rig.tracking_valid() = false;
+  rig.Send(CommandKind::kVelocity, 6, 0);
+  rig.Tick();  // the first tick without tracking is a STOP already: blind, not ramped
+  EXPECT_EQ(rig.last().translation_mm_s, 0);
+  EXPECT_EQ(rig.last().action, DeviceAction::kStop);
   drive(0.3);
   EXPECT_EQ(rig.last().translation_mm_s, 0);
   EXPECT_EQ(rig.last().reason, "tracking lost");
@@ -460,12 +465,8 @@ TEST(SafetySupervisor, RandomCommandStreamsNeverBreakTheLimits) {
       ASSERT_GE(rig.device().inserted_mm, limits.min_travel_mm - 1e-9) << "trial " << trial;
       ASSERT_LE(rig.device().inserted_mm, limits.max_travel_mm + 1e-9) << "trial " << trial;
     }
-    // The stream ends (or its writer was killed): stopped within the watchdog bound.
-    const double bound =
-        limits.watchdog_timeout_s +
-        std::max(limits.max_translation_speed_mm_s / limits.max_translation_acceleration_mm_s2,
-                 limits.max_rotation_speed_rad_s / limits.max_rotation_acceleration_rad_s2) +
-        2 * kTick;
+    // The stream ends (or its writer was killed): a STOP once the watchdog expires, not a ramp.
+    const double bound = limits.watchdog_timeout_s + 2 * kTick;
     rig.Run(bound);
     EXPECT_EQ(rig.last().translation_mm_s, 0) << "trial " << trial;
     EXPECT_EQ(rig.last().rotation_rad_s, 0) << "trial " << trial;

@@ -1,0 +1,58 @@
+// EpisodeVideo: a frame per record the bench still holds, the verdict held for a second at the
+// end, a file per episode that OpenCV reads back; frames the bench no longer holds are counted.
+#include "actor_worker/testbench/bench_episode_video.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/videoio.hpp>
+
+#include "tests/sim_core/sim_fixtures.h"
+#include "tests/support/child_process.h"
+
+namespace gw::actor {
+namespace {
+
+// Holds a grey frame for every even frame_seq only.
+class EvenFrames : public BenchIo {
+ public:
+  std::optional<TrackedFrame> NextFrame(std::chrono::milliseconds) override { return {}; }
+  std::optional<BenchDeviceState> State() override { return {}; }
+  void SendVelocity(double, double) override {}
+  void SendHome() override {}
+  bool CopyImage(uint64_t frame_seq, cv::Mat* image) override {
+    if (frame_seq % 2 != 0) return false;
+    *image = cv::Mat(256, 256, CV_8UC1, cv::Scalar(static_cast<double>(frame_seq % 200)));
+    return true;
+  }
+};
+
+TEST(EpisodeVideo, AFramePerHeldRecordAndTheVerdictHeldForASecond) {
+  const gw::sim::VesselTree vessel(gw::sim::testing::YBifurcation(40));
+  gw::sim::CArmGeometry g;
+  g.width_px = g.height_px = 256;
+  const gw::sim::CArm carm(g);
+  EvenFrames io;
+  const std::string dir = gw::testing::MakeTempDir("episode_video");
+  {
+    EpisodeVideo video(&io, carm, vessel, 7.5, 15);
+    for (int episode = 0; episode < 2; ++episode) {
+      video.Begin(dir + "/e" + std::to_string(episode) + ".avi", vessel.PointAlong(1, 10), "t");
+      for (int k = 0; k < 10; ++k) {
+        BenchStepRecord r;
+        r.episode = episode;
+        r.step = k;
+        r.frame_seq = static_cast<uint64_t>(k);
+        video.Add(r);
+      }
+      video.End(episode == 0 ? "success" : "timeout", episode == 0);
+    }
+  }  // the recorder's thread writes everything before it ends
+  for (int episode = 0; episode < 2; ++episode) {
+    cv::VideoCapture read(dir + "/e" + std::to_string(episode) + ".avi");
+    ASSERT_TRUE(read.isOpened());
+    EXPECT_EQ(read.get(cv::CAP_PROP_FRAME_COUNT), 5 + 7) << "5 held frames + 1 s of verdict";
+  }
+}
+
+}  // namespace
+}  // namespace gw::actor
