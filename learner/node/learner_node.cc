@@ -65,6 +65,9 @@ class LearnerNode {
   void LiftVersionAboveActors();
   void PollStatuses();
   void PollChunks();
+  // Testbench episodes (gw-testbench --stream-to-learner): their own topic and assembler, into
+  // the replay at once (a few per minute, nothing for the rate limiter to pace), counted apart.
+  void PollBenchChunks();
   void IngestWaiting();
   void RunUpdates(Clock::duration budget);
   void PublishWeightsIfNew();
@@ -87,8 +90,10 @@ class LearnerNode {
   Learner& learner_;
   const EpisodeDims& dims_;
   EpisodeAssembler assembler_;
+  EpisodeAssembler bench_assembler_;
   gw::dds::Participant participant_;
   gw::dds::Reader<wire::EpisodeChunk> chunk_reader_;
+  gw::dds::Reader<wire::EpisodeChunk> bench_chunk_reader_;
   gw::dds::Reader<wire::ActorStatus> status_reader_;
   gw::dds::Reader<wire::EvalResult> eval_reader_;
   gw::dds::Writer<wire::PolicyWeights> weights_writer_;
@@ -102,6 +107,7 @@ class LearnerNode {
   int64_t refusals_ = 0;
   std::optional<RoundAssignment> open_;
   std::vector<int64_t> staleness_;  // versions behind, per episode of this progress period
+  int64_t bench_episodes_ = 0, bench_successes_ = 0, bench_transitions_ = 0;
 };
 
 TrainingRunOptions RunOptionsFor(const LearnerNodeOptions& o) {
@@ -122,8 +128,11 @@ LearnerNode::LearnerNode(const LearnerNodeOptions& o)
       learner_(run_.learner()),
       dims_(run_.dims()),
       assembler_(dims_, o.config.task().max_episode_steps(), task_fingerprint_),
+      bench_assembler_(dims_, o.config.task().max_episode_steps(), task_fingerprint_),
       participant_(gw::dds::ParticipantOptionsFor(o.config.dds(), "learner")),
       chunk_reader_(participant_.MakeReader<wire::EpisodeChunk>()),
+      bench_chunk_reader_(
+          participant_.MakeReaderOnTopic<wire::EpisodeChunk>(gw::dds::kBenchEpisodeChunkTopic)),
       status_reader_(participant_.MakeReader<wire::ActorStatus>()),
       eval_reader_(participant_.MakeReader<wire::EvalResult>()),
       weights_writer_(participant_.MakeWriter<wire::PolicyWeights>()),
@@ -226,6 +235,28 @@ void LearnerNode::PollChunks() {
     if (!r.error.empty()) LogRefusal("chunk refused: " + r.error);
     if (!r.dropped.empty()) LogRefusal("episode dropped: " + r.dropped);
     if (r.episode) waiting_.push_back(std::move(*r.episode));
+  }
+}
+
+void LearnerNode::PollBenchChunks() {
+  while (auto chunk = bench_chunk_reader_.TakeNext()) {
+    EpisodeAssembler::Result r = bench_assembler_.Add(*chunk, NewestVersion());
+    if (!r.error.empty()) LogRefusal("bench chunk refused: " + r.error);
+    if (!r.dropped.empty()) LogRefusal("bench episode dropped: " + r.dropped);
+    if (!r.episode) continue;
+    const Episode& e = *r.episode;
+    if (const std::string error = learner_.Ingest(e); !error.empty()) {
+      LogRefusal("bench episode refused: " + error);
+      continue;
+    }
+    ++bench_episodes_;
+    bench_successes_ += e.outcome == EpisodeOutcome::kSuccess;
+    bench_transitions_ += e.transitions();
+    spdlog::info(
+        "bench episode {} ({}, {} transitions, policy v{}) in the replay: {} bench "
+        "episodes, {} successes, {} transitions, apart from the actors' counts",
+        bench_episodes_, OutcomeName(e.outcome), e.transitions(), e.policy_version, bench_episodes_,
+        bench_successes_, bench_transitions_);
   }
 }
 
@@ -381,8 +412,9 @@ MetricsRow LearnerNode::PeriodMetrics(double period_s) {
         Format("p50 %lld max %lld", static_cast<long long>(staleness_[staleness_.size() / 2]),
                static_cast<long long>(staleness_.back()));
   }
-  m.extra = Format("live actors %zu | staleness %s | refused %lld", actors_.size(),
-                   staleness.c_str(), static_cast<long long>(refusals_));
+  m.extra = Format("live actors %zu | staleness %s | refused %lld | bench episodes %lld",
+                   actors_.size(), staleness.c_str(), static_cast<long long>(refusals_),
+                   static_cast<long long>(bench_episodes_));
   staleness_.clear();
   return m;
 }
@@ -402,6 +434,7 @@ LearnerNodeResult LearnerNode::Run() {
   while (true) {
     PollStatuses();
     PollChunks();
+    PollBenchChunks();
     IngestWaiting();
     RunUpdates(std::chrono::milliseconds(20));
     PublishWeightsIfNew();

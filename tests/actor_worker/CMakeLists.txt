@@ -11,3 +11,4 @@ gwnav_test(testbench_process_test integration SOURCES testbench_process_test.cc
 add_dependencies(testbench_process_test gw-testbench gw-twin gw-tracker gw-manipulator)
 gwnav_test(bench_episode_video_test unit SOURCES bench_episode_video_test.cc
            LIBS actor_testbench opencv_videoio)
+gwnav_test(testbench_parts_test unit SOURCES testbench_parts_test.cc LIBS actor_testbench)

@@ -11,3 +11,4 @@ gwnav_test(step_allocation_test unit SOURCES step_allocation_test.cc
            LIBS sim_core gwnav_allocation_counter)
 gwnav_test(linear_solver_test unit SOURCES linear_solver_test.cc LIBS sim_physics)
 gwnav_test(field_of_view_test unit SOURCES field_of_view_test.cc LIBS sim_core runtime)
+gwnav_test(vessel_perturbation_test unit SOURCES vessel_perturbation_test.cc LIBS sim_core)
