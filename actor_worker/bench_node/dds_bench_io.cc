@@ -4,33 +4,12 @@
 #include <opencv2/core.hpp>
 
 #include "deploy/runtime/sample_stats.h"
+#include "idl/dds/testbench_names.h"
 
 namespace gw::actor {
 
 namespace tb = gw::tb::v2;
 using Clock = std::chrono::steady_clock;
-
-namespace {
-
-const char* ModeName(tb::ManipulatorMode mode) {
-  switch (mode) {
-    case tb::MANIPULATOR_IDLE:
-      return "IDLE";
-    case tb::MANIPULATOR_HOMING:
-      return "HOMING";
-    case tb::MANIPULATOR_MOVING:
-      return "MOVING";
-    case tb::MANIPULATOR_WATCHDOG_STOP:
-      return "WATCHDOG_STOP";
-    case tb::MANIPULATOR_ESTOP:
-      return "ESTOP";
-    case tb::MANIPULATOR_FAULT:
-      return "FAULT";
-  }
-  return "?";
-}
-
-}  // namespace
 
 DdsBenchIo::DdsBenchIo(gw::dds::Participant* participant, int keep_images)
     : points_(participant->MakeReader<tb::TrackingPoints>()),
@@ -115,7 +94,7 @@ std::optional<BenchDeviceState> DdsBenchIo::State() {
   const bool usable_mode = s.mode() == tb::MANIPULATOR_IDLE || s.mode() == tb::MANIPULATOR_MOVING ||
                            s.mode() == tb::MANIPULATOR_WATCHDOG_STOP;
   out.moving_allowed = s.homed() && !s.estop_latched() && !s.operator_in_control() && usable_mode;
-  out.mode = ModeName(s.mode());
+  out.mode = gw::dds::ManipulatorModeName(s.mode());
   if (s.operator_in_control()) out.mode += ", an operator in control";
   if (!s.homed()) out.mode += ", not homed";
   if (!s.fault().empty())

@@ -20,6 +20,7 @@
 #include "deploy/runtime/run_main.h"
 #include "deploy/runtime/sample_stats.h"
 #include "idl/dds/participant.h"
+#include "idl/dds/testbench_names.h"
 #include "manipulator_agent/node/teleop_keys.h"
 
 namespace {
@@ -49,24 +50,6 @@ class RawTerminal {
  private:
   termios saved_{};
 };
-
-const char* ModeName(tb::ManipulatorMode mode) {
-  switch (mode) {
-    case tb::MANIPULATOR_IDLE:
-      return "IDLE";
-    case tb::MANIPULATOR_HOMING:
-      return "HOMING";
-    case tb::MANIPULATOR_MOVING:
-      return "MOVING";
-    case tb::MANIPULATOR_WATCHDOG_STOP:
-      return "WATCHDOG_STOP";
-    case tb::MANIPULATOR_ESTOP:
-      return "ESTOP";
-    case tb::MANIPULATOR_FAULT:
-      return "FAULT";
-  }
-  return "?";
-}
 
 }  // namespace
 
@@ -168,9 +151,9 @@ int main(int argc, char** argv) {
       }
       if (have_state) {
         std::printf("\r\033[K%-13s %s%s  %7.2f mm  %6.2f rad  %6.2f mm/s  %5.2f rad/s  %s  %s",
-                    ModeName(state.mode()), state.homed() ? "homed" : "NOT HOMED",
-                    state.estop_latched() ? " E-STOP" : "", state.inserted_mm(),
-                    state.rotation_rad(), state.translation_speed_mm_s(),
+                    gw::dds::ManipulatorModeName(state.mode()),
+                    state.homed() ? "homed" : "NOT HOMED", state.estop_latched() ? " E-STOP" : "",
+                    state.inserted_mm(), state.rotation_rad(), state.translation_speed_mm_s(),
                     state.rotation_speed_rad_s(),
                     state.operator_in_control() ? "operator" : "policy",
                     state.fault().empty() ? state.reason().c_str() : state.fault().c_str());
