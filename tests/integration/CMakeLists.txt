@@ -42,3 +42,6 @@ set_tests_properties(cluster_script_test PROPERTIES
   LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
   ENVIRONMENT "GWNAV_TEST_DOMAIN=${cluster_script_domain};GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml;GWNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GWNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
   ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")
+gwnav_test(bench_experience_test integration SOURCES bench_experience_test.cc
+           LIBS learner_wire idl idl_config runtime TIMEOUT 180)
+add_dependencies(bench_experience_test gw-learner)
