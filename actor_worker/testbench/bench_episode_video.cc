@@ -66,11 +66,12 @@ void EpisodeVideo::Add(const BenchStepRecord& record) {
   Push(std::move(job), true);
 }
 
-void EpisodeVideo::End(const std::string& verdict, bool success) {
+void EpisodeVideo::End(const std::string& verdict, bool success, bool keep) {
   Job job;
   job.kind = Job::kEnd;
   job.text = verdict;
   job.success = success;
+  job.keep = keep;
   Push(std::move(job), false);
 }
 
@@ -122,6 +123,10 @@ void EpisodeVideo::Loop() {
         for (int k = 0; k < std::max(1, static_cast<int>(fps_)); ++k) writer.write(verdict);
       }
       writer.release();
+      if (!job.keep) {
+        std::error_code ignored;
+        std::filesystem::remove(path, ignored);
+      }
       continue;
     }
     const BenchStepRecord& r = job.record;

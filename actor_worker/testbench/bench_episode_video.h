@@ -31,8 +31,9 @@ class EpisodeVideo {
   void Begin(const std::filesystem::path& path, const Eigen::Vector3d& target_mm,
              const std::string& title);
   void Add(const BenchStepRecord& record);
-  // Draws the verdict over the last frame, held for a second, and closes the file.
-  void End(const std::string& verdict, bool success);
+  // Draws the verdict over the last frame, held for a second, and closes the file; keep false
+  // removes it once closed (only failures wanted).
+  void End(const std::string& verdict, bool success, bool keep = true);
 
   int frames_written() const;
   int frames_missing() const;  // not held by the bench any more, or the queue was full
@@ -44,6 +45,7 @@ class EpisodeVideo {
     Eigen::Vector3d target_mm = Eigen::Vector3d::Zero();
     std::string text;
     bool success = false;
+    bool keep = true;
     BenchStepRecord record;
   };
   void Loop();

@@ -283,18 +283,11 @@ int Run(const gw::deploy::CommandLine& cli) {
       const bool finished = result.error.empty();
       const std::string verdict =
           finished ? gw::learner::OutcomeName(result.trajectory.outcome) : result.error;
-      if (videos != "none")
-        video.End(verdict,
-                  finished && result.trajectory.outcome == gw::learner::EpisodeOutcome::kSuccess);
-      if (videos == "failures" && finished &&
-          result.trajectory.outcome == gw::learner::EpisodeOutcome::kSuccess) {
-        // Written and then removed: the recorder does not know the verdict before the end.
-        std::thread([path = video_dir / name] {
-          std::this_thread::sleep_for(std::chrono::seconds(2));
-          std::error_code ignored;
-          fs::remove(path, ignored);
-        }).detach();
-      }
+      const bool success =
+          finished && result.trajectory.outcome == gw::learner::EpisodeOutcome::kSuccess;
+      // With --videos failures a success's video is removed once written: the recorder does
+      // not know the verdict before the end.
+      if (videos != "none") video.End(verdict, success, /*keep=*/videos == "all" || !success);
       spdlog::info("episode {} ({}/{} targets, {}): {} after {} steps, {}", index, k + 1,
                    targets.size(), vessel.branches()[mains[target.main_branch]].name, verdict,
                    result.trajectory.steps, result.policy);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <opencv2/videoio.hpp>
 
 #include "tests/sim_core/sim_fixtures.h"
@@ -46,12 +47,21 @@ TEST(EpisodeVideo, AFramePerHeldRecordAndTheVerdictHeldForASecond) {
       }
       video.End(episode == 0 ? "success" : "timeout", episode == 0);
     }
+    // Only failures wanted: a success's file is removed once it is closed.
+    video.Begin(dir + "/dropped.avi", vessel.PointAlong(1, 10), "t");
+    for (int k = 0; k < 4; ++k) {
+      BenchStepRecord r;
+      r.frame_seq = static_cast<uint64_t>(2 * k);
+      video.Add(r);
+    }
+    video.End("success", true, /*keep=*/false);
   }  // the recorder's thread writes everything before it ends
   for (int episode = 0; episode < 2; ++episode) {
     cv::VideoCapture read(dir + "/e" + std::to_string(episode) + ".avi");
     ASSERT_TRUE(read.isOpened());
     EXPECT_EQ(read.get(cv::CAP_PROP_FRAME_COUNT), 5 + 7) << "5 held frames + 1 s of verdict";
   }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/dropped.avi"));
 }
 
 }  // namespace
