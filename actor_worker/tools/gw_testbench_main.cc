@@ -42,6 +42,7 @@
 #include "idl/config/task_fingerprint.h"
 #include "idl/dds/topics.h"
 #include "learner/learning/checkpoint.h"
+#include "learner/learning/learner.h"
 #include "learner/wire/episode_chunks.h"
 #include "sim_core/anatomy/vessel_file.h"
 
@@ -131,6 +132,10 @@ int Run(const gw::deploy::CommandLine& cli) {
   const double period_s = 1.0 / trained_task.control_frequency_hz();
   const gw::sim::ActionLimits limits{trained_task.max_rotation_speed_rad_s(),
                                      trained_task.max_translation_speed_mm_s()};
+  // A policy file is read before anything waits, so a wrong one fails at once.
+  const gw::learner::EpisodeDims dims = gw::learner::TaskEpisodeDims(trained_task);
+  std::unique_ptr<gw::actor::ActionSource> policy;
+  if (cli.Get("policy") != "live") policy = LoadPolicyFile(cli.Get("policy"), dims, limits);
   // The bench's registration: the C-arm the tracker back-projects with (the same imaging block).
   const gw::sim::CArm carm(gw::sim::CArmFromConfig(config.sim().imaging(), vessel));
 
@@ -185,20 +190,18 @@ int Run(const gw::deploy::CommandLine& cli) {
   settings.return_to_start = !confirm;
   gw::actor::BenchWireEnvironment bench(vessel, carm, &io, settings);
   gw::actor::NavigationTask task(bench_task, &bench, 1);
-  const gw::learner::EpisodeDims dims = task.dims();
 
-  // The policy.
+  if (!(task.dims() == dims)) throw std::logic_error("the bench task's dimensions differ");
+
+  // The live policy (a file policy was loaded above, before anything waited).
   std::unique_ptr<gw::actor::LivePolicy> live;
-  std::unique_ptr<gw::actor::ActionSource> policy;
-  if (cli.Get("policy") == "live") {
+  if (!policy) {
     live = std::make_unique<gw::actor::LivePolicy>(&participant, fingerprint, dims);
     spdlog::info("waiting for the learner's policy (task {})",
                  gw::config::TaskFingerprintText(fingerprint));
     if (!live->WaitForFirst(std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000))))
       throw std::runtime_error("no usable PolicyWeights on domain " + domain + " within --wait-s");
     policy = live->Newest();
-  } else {
-    policy = LoadPolicyFile(cli.Get("policy"), dims, limits);
   }
   spdlog::info("policy: {}", policy->description());
 
