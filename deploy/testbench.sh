@@ -171,10 +171,14 @@ shutdown() {
   exit "${testbench_rc:-0}"
 }
 trap shutdown INT TERM
-# start NAME ARGS...: a process with its log and pid file.
+# start NAME ARGS...: a process with its log and pid file, in a session of its own: a signal to
+# this script's process group (a terminal, timeout, a service manager) reaches this script only,
+# which then stops the processes in their order, the wire first. (A process that got that
+# signal too would take this script's SIGTERM as a second one and stop at once, its report
+# unwritten.)
 start() {
   local name=$1; shift
-  "$@" >>"$run_dir/logs/$name.log" 2>&1 &
+  setsid "$@" >>"$run_dir/logs/$name.log" 2>&1 &
   pid[$name]=$!
   record_pid "${pid[$name]}" "$run_dir/testbench/$name.pid"
   log "$name started (pid ${pid[$name]})"
@@ -218,7 +222,7 @@ if (( confirm )); then
   rm -f "$run_dir/testbench/confirm"
   mkfifo "$run_dir/testbench/confirm"
   testbench_args+=(--confirm)
-  "$bin_dir/gw-testbench" "${testbench_args[@]}" <>"$run_dir/testbench/confirm" \
+  setsid "$bin_dir/gw-testbench" "${testbench_args[@]}" <>"$run_dir/testbench/confirm" \
     >>"$run_dir/logs/testbench.log" 2>&1 &
   pid[testbench]=$!
   record_pid "${pid[testbench]}" "$run_dir/testbench/testbench.pid"

@@ -94,6 +94,7 @@ BenchEpisodeResult RunBenchEpisode(NavigationTask* task, BenchWireEnvironment* b
     }
   } catch (const EnvironmentError& error) {
     result.error = error.what();
+    result.stopped = stop != nullptr && stop->load();
   }
   bench->Stop();
   e.observations.conservativeResize(Eigen::NoChange, t + 1);

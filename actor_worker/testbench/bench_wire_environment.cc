@@ -36,9 +36,14 @@ double BenchWireEnvironment::DepthOf(const Eigen::Vector3d& p) const {
   return carm_.DepthMm(p) - depth_origin_mm_;
 }
 
+void BenchWireEnvironment::ThrowIfStopped() const {
+  if (settings_.stop != nullptr && settings_.stop->load()) throw EnvironmentError("stopped");
+}
+
 void BenchWireEnvironment::NextValidFrame() {
   double invalid_since_s = -1;
   while (true) {
+    ThrowIfStopped();
     const std::optional<TrackedFrame> frame = io_->NextFrame(std::chrono::milliseconds(
         static_cast<int64_t>(std::lround(settings_.frame_timeout_s * 1000))));
     if (!frame) {
@@ -101,6 +106,7 @@ const WireFrame& BenchWireEnvironment::Reset() {
   const double target_mm = settings_.start_inserted_mm - settings_.wire_at_home_mm;
   double waited_s = 0;
   while (settings_.return_to_start) {
+    ThrowIfStopped();
     const std::optional<BenchDeviceState> state = io_->State();
     if (state) {
       const double dx = target_mm - state->inserted_mm;

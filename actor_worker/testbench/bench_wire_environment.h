@@ -25,6 +25,7 @@
 // the report sets the twin's ground truth beside these verdicts.
 #pragma once
 
+#include <atomic>
 #include <memory>
 
 #include "actor_worker/task/wire_environment.h"
@@ -45,6 +46,9 @@ struct BenchSettings {
   double reset_timeout_s = 60;   // the return to the start must take less
   double reset_tolerance_mm = 0.5, reset_tolerance_rad = 0.05;
   bool return_to_start = true;
+  // Set when the testbench is asked to stop: the return to the start and the waits for a frame
+  // end with an EnvironmentError("stopped") at the next frame instead of running out.
+  const std::atomic<bool>* stop = nullptr;
   // The stall rule (sim_core/physics/simulator.cc uses the same numbers).
   double stall_min_advance_mm = 0.3;
   double stall_tip_fraction = 0.1;
@@ -76,6 +80,7 @@ class BenchWireEnvironment : public WireEnvironment {
   // Waits for the next valid frame; throws EnvironmentError after lost_tracking_s, or when the
   // manipulator no longer executes the policy's commands.
   void NextValidFrame();
+  void ThrowIfStopped() const;
   void Fill();
 
   const gw::sim::VesselTree& vessel_;

@@ -44,6 +44,9 @@ class CsvRows {
       ++line_;
       if (line.empty()) continue;
       fields_ = Split(line);
+      // A last line cut short is the row the twin was writing when it was killed: not a row.
+      if (fields_.size() < columns_.size() && in_.peek() == std::char_traits<char>::eof())
+        return false;
       return true;
     }
     return false;

@@ -188,6 +188,8 @@ int Run(const gw::deploy::CommandLine& cli) {
   settings.wire_at_home_mm = config.sim().initial_inserted_length_mm();
   settings.start_inserted_mm = config.sim().initial_inserted_length_mm();
   settings.return_to_start = !confirm;
+  std::atomic<bool> stop{false};
+  settings.stop = &stop;
   gw::actor::BenchWireEnvironment bench(vessel, carm, &io, settings);
   gw::actor::NavigationTask task(bench_task, &bench, 1);
 
@@ -205,7 +207,6 @@ int Run(const gw::deploy::CommandLine& cli) {
   }
   spdlog::info("policy: {}", policy->description());
 
-  std::atomic<bool> stop{false};
   std::thread stop_watch([&] {
     while (!gw::deploy::ShutdownSignal::WaitFor(std::chrono::milliseconds(100)) && !stop) {
     }
@@ -313,24 +314,12 @@ int Run(const gw::deploy::CommandLine& cli) {
   }
   bench.Stop();
 
-  // The report.
-  if (cli.IsSet("twin-run-dir")) {
-    const fs::path twin = cli.Get("twin-run-dir");
-    const auto truth = gw::actor::ReadTwinTruth(twin / "twin_truth.csv");
-    gw::actor::JudgeAgainstTruth(truth, vessel, trained_task.success_radius_mm(), &rows);
-    const gw::actor::LoopLatencies latency = gw::actor::DeviceLatencies(
-        all_steps, gw::actor::ReadTwinDevice(twin / "twin_device.csv"), truth);
-    auto summary = [](const char* what, const std::vector<double>& s) {
-      if (s.empty()) return;
-      spdlog::info(
-          "loop latency, {} -> velocity frame on the device ({} commands): p50 {:.1f} "
-          "ms, p99 {:.1f} ms, max {:.1f} ms",
-          what, s.size(), 1e3 * gw::deploy::Quantile(s, 0.5), 1e3 * gw::deploy::Quantile(s, 0.99),
-          1e3 * gw::deploy::Quantile(s, 1.0));
-    };
-    summary("frame acquired", latency.acquired_to_device_s);
-    summary("frame published", latency.published_to_device_s);
-  }
+  // The report: the bench's own files first, so that nothing the twin's records hold (a
+  // truncated row, a missing file) can cost them.
+  const gw::actor::EvaluationReport report = gw::actor::BenchReport(rows, vessel);
+  gw::actor::WriteReportCsv(report, eval_dir / "evaluation.csv");
+  gw::actor::WriteBenchEpisodesCsv(rows, vessel, eval_dir / "episodes.csv");
+  gw::actor::DrawReportTrajectories(report, vessel, eval_dir / "trajectories.png");
   std::vector<double> to_command_s;
   for (const auto& r : all_steps)
     if (r.command_sent_s > 0) to_command_s.push_back(r.command_sent_s - r.frame_stamp_s);
@@ -339,7 +328,28 @@ int Run(const gw::deploy::CommandLine& cli) {
                  to_command_s.size(), 1e3 * gw::deploy::Quantile(to_command_s, 0.5),
                  1e3 * gw::deploy::Quantile(to_command_s, 0.99));
   }
-  const gw::actor::EvaluationReport report = gw::actor::BenchReport(rows, vessel);
+  if (cli.IsSet("twin-run-dir")) {
+    const fs::path twin = cli.Get("twin-run-dir");
+    try {
+      const auto truth = gw::actor::ReadTwinTruth(twin / "twin_truth.csv");
+      gw::actor::JudgeAgainstTruth(truth, vessel, trained_task.success_radius_mm(), &rows);
+      gw::actor::WriteBenchEpisodesCsv(rows, vessel, eval_dir / "episodes.csv");  // + truth
+      const gw::actor::LoopLatencies latency = gw::actor::DeviceLatencies(
+          all_steps, gw::actor::ReadTwinDevice(twin / "twin_device.csv"), truth);
+      auto summary = [](const char* what, const std::vector<double>& s) {
+        if (s.empty()) return;
+        spdlog::info(
+            "loop latency, {} -> velocity frame on the device ({} commands): p50 {:.1f} ms, p99 "
+            "{:.1f} ms, max {:.1f} ms",
+            what, s.size(), 1e3 * gw::deploy::Quantile(s, 0.5), 1e3 * gw::deploy::Quantile(s, 0.99),
+            1e3 * gw::deploy::Quantile(s, 1.0));
+      };
+      summary("frame acquired", latency.acquired_to_device_s);
+      summary("frame published", latency.published_to_device_s);
+    } catch (const std::exception& e) {
+      spdlog::error("the twin's records could not be read, the report has no truth: {}", e.what());
+    }
+  }
   int aborted = 0;
   for (const auto& row : rows) aborted += !row.result.error.empty();
   std::ostringstream text;
@@ -351,9 +361,6 @@ int Run(const gw::deploy::CommandLine& cli) {
     text << "\n" << truth;
   std::cout << text.str();
   std::ofstream(eval_dir / "report.txt") << text.str();
-  gw::actor::WriteReportCsv(report, eval_dir / "evaluation.csv");
-  gw::actor::WriteBenchEpisodesCsv(rows, vessel, eval_dir / "episodes.csv");
-  gw::actor::DrawReportTrajectories(report, vessel, eval_dir / "trajectories.png");
   spdlog::info(
       "wrote {} ({} episodes, {} video frames, {} left out; {} tracked frames skipped "
       "as stale)",

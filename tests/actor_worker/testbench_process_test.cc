@@ -158,6 +158,33 @@ TEST(TestbenchProcess, TheScriptRunsEpisodesOnTheTwinAndLeavesAReportAndVideos) 
   EXPECT_EQ(status.Output().find(": running"), std::string::npos) << status.Output();
 }
 
+// A signal to the whole process group of `testbench.sh up` (a terminal, timeout, a service
+// manager) stops it in order, and the testbench still writes its report: its processes are not
+// in that group, so the script's own SIGTERM is the only one they get (a second signal would
+// make the testbench stop at once, its report unwritten).
+TEST(TestbenchProcess, AGroupSignalStopsTheBenchInOrderAndKeepsTheReport) {
+  const std::string dir = t::MakeTempDir("testbench_group");
+  const std::string policy = WritePushPolicy(dir);
+  const std::string run = dir + "/run";
+  const std::string script = std::string(std::getenv("GWNAV_SOURCE_DIR")) + "/deploy/testbench.sh";
+  // setsid: the script leads a process group of its own, which the test then signals.
+  t::ChildProcess up({"/usr/bin/setsid", "/bin/bash", script, "up", "--twin", "ideal", "--policy",
+                      policy, "--targets-per-branch", "5", "--videos", "none", "--domain",
+                      std::to_string(t::TestDomain()), "--run-dir", run},
+                     dir + "/up.log");
+  const auto start = Clock::now();
+  while (ReadFile(run + "/logs/testbench.log").find("] episode 0 (") == std::string::npos) {
+    ASSERT_LT(Clock::now() - start, 120s) << up.Output() << ReadFile(run + "/logs/testbench.log");
+    std::this_thread::sleep_for(200ms);
+  }
+  ASSERT_EQ(::kill(-up.pid(), SIGTERM), 0);
+  ASSERT_TRUE(up.WaitExit(60s).has_value()) << up.Output();
+  const auto episodes = ReadCsv(run + "/eval/episodes.csv");
+  EXPECT_GE(episodes.size(), 2u) << ReadFile(run + "/logs/testbench.log");
+  EXPECT_TRUE(fs::exists(run + "/eval/report.txt")) << ReadFile(run + "/logs/testbench.log");
+  EXPECT_TRUE(fs::is_empty(run + "/testbench")) << "pid files left behind";
+}
+
 // The bench's processes started one by one, so each can be killed; the test watches the
 // manipulator's state as an operator's console would, and commands as an operator.
 class TestbenchSafety : public ::testing::Test {
