@@ -5,6 +5,7 @@
 # Usage:
 #   deploy/cluster.sh up     [--actors N] [--config F] [--actor-config F] [--run-dir D]
 #                            [--domain ID] [--max-wall-s S] [--stop-at-success R]
+#                            [--security PKI_DIR]
 #   deploy/cluster.sh down   --run-dir D
 #   deploy/cluster.sh status --run-dir D
 #   deploy/cluster.sh logs   --run-dir D [--follow]
@@ -18,13 +19,15 @@
 # (down waits for it), no process and no /dev/shm file left behind. Pid files
 # (D/cluster/*.pid) hold "PID START_TIME": a pid is signalled only while the process with that
 # pid is the one that was started, so a stale file never hits another process.
+# --security PKI_DIR runs every process on the secure profile (DDS Security) with the
+# certificates of PKI_DIR (deploy/pki.sh; README, section "Security").
 # Exit codes: 0 stopped cleanly, 1 a process could not be started or stopped, 2 usage.
 set -euo pipefail
 
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin_dir=${GWNAV_BIN_DIR:-$repo_root/build/bin}
 
-usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die_usage() { echo "cluster.sh: $*" >&2; usage >&2; exit 2; }
 log() { printf '[cluster %s] %s\n' "$(date +%H:%M:%S)" "$*"; }
 
@@ -39,6 +42,7 @@ run_dir=""
 domain=0
 max_wall_s=""
 stop_at_success=""
+security=""
 follow=0
 # The value of flag $1, which must follow it ($2 is "" when it is missing).
 value_of() {
@@ -47,7 +51,7 @@ value_of() {
 }
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --actors|--config|--actor-config|--run-dir|--domain|--max-wall-s|--stop-at-success)
+    --actors|--config|--actor-config|--run-dir|--domain|--max-wall-s|--stop-at-success|--security)
       value=$(value_of "$@") || exit 2
       case "$1" in
         --actors) actors=$value ;;
@@ -57,6 +61,7 @@ while [[ $# -gt 0 ]]; do
         --domain) domain=$value ;;
         --max-wall-s) max_wall_s=$value ;;
         --stop-at-success) stop_at_success=$value ;;
+        --security) security=$value ;;
       esac
       shift 2 ;;
     --follow) follow=1; shift ;;
@@ -77,6 +82,7 @@ learner_stop_s=120
 
 # alive, pid files (record_pid, pid_of), stop_pids, clean_shm: shared with testbench.sh.
 source "$repo_root/deploy/lib/processes.sh"
+dds_args_for "$domain" "$security" || exit 2
 
 # ---- down / status / logs: act on a running (or finished) cluster's run dir ----------------
 need_run_dir() {
@@ -158,7 +164,7 @@ record_pid $$ "$run_dir/cluster/supervisor.pid"
   > "$run_dir/actor_config.pbtxt.tmp"
 mv "$run_dir/actor_config.pbtxt.tmp" "$run_dir/actor_config.pbtxt"
 
-learner_args=(--config "$config" --domain "$domain" --progress-period-s 5)
+learner_args=(--config "$config" "${dds_args[@]}" --progress-period-s 5)
 [[ -n "$max_wall_s" ]] && learner_args+=(--max-wall-s "$max_wall_s")
 [[ -n "$stop_at_success" ]] && learner_args+=(--stop-at-success "$stop_at_success")
 
@@ -181,7 +187,7 @@ start_actor() {
   # (its rate limiter paces them), so it must not get only 1/(N+1) of the CPU behind its own
   # actors; the actors' DDS and heartbeat threads stay at 0 (weights arrive promptly).
   local i=$1
-  "$bin_dir/gw-actor" --config "$actor_config" --domain "$domain" --actor-id "$i" --sim-nice 10 \
+  "$bin_dir/gw-actor" --config "$actor_config" "${dds_args[@]}" --actor-id "$i" --sim-nice 10 \
     >>"$run_dir/logs/actor-$i.log" 2>&1 &
   pid[actor-$i]=$!
   started_at[actor-$i]=$SECONDS

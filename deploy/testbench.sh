@@ -8,6 +8,7 @@
 #                               [--run-dir D] [--targets-per-branch N | --targets FILE]
 #                               [--confirm] [--videos all|failures|none] [--stream-to-learner]
 #                               [--serial-device DEV] [--tracker-config F] [--actor-config F]
+#                               [--security PKI_DIR]
 #   deploy/testbench.sh down    --run-dir D
 #   deploy/testbench.sh status  --run-dir D
 #   deploy/testbench.sh logs    --run-dir D [--follow]
@@ -23,6 +24,8 @@
 # the wire), then the manipulator, the tracker, the twin. --confirm: between episodes the
 # testbench waits for the operator to put the wire at the start; `confirm` from another shell
 # says it is there. Defaults: domain 0 (the cluster's), run dir runs/testbench-<time>.
+# --security PKI_DIR: every process on the secure profile (DDS Security) with the certificates of
+# PKI_DIR (deploy/pki.sh; README, section "Security"); the cluster it attaches to must be too.
 # Exit codes: the testbench's (0 done), 1 a process could not be started, 2 usage.
 set -euo pipefail
 
@@ -39,14 +42,14 @@ command=${1:-}
 shift
 
 twin="" policy="live" domain=0 run_dir="" per_branch="" targets="" confirm=0 videos=all
-stream=0 serial_device="" tracker_config="" actor_config="" follow=0
+stream=0 serial_device="" tracker_config="" actor_config="" follow=0 security=""
 value_of() {
   [[ $# -ge 2 && -n "$2" && "$2" != --* ]] || die_usage "$1 expects a value"
   printf '%s' "$2"
 }
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --twin|--policy|--domain|--run-dir|--targets-per-branch|--targets|--videos|--serial-device|--tracker-config|--actor-config)
+    --twin|--policy|--domain|--run-dir|--targets-per-branch|--targets|--videos|--serial-device|--tracker-config|--actor-config|--security)
       value=$(value_of "$@") || exit 2
       case "$1" in
         --twin) twin=$value ;;
@@ -59,6 +62,7 @@ while [[ $# -gt 0 ]]; do
         --serial-device) serial_device=$value ;;
         --tracker-config) tracker_config=$value ;;
         --actor-config) actor_config=$value ;;
+        --security) security=$value ;;
       esac
       shift 2 ;;
     --confirm) confirm=1; shift ;;
@@ -70,6 +74,7 @@ while [[ $# -gt 0 ]]; do
 done
 [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]] ||
   die_usage "--domain expects an integer in 0..232, got '$domain'"
+dds_args_for "$domain" "$security" || exit 2
 
 # How long each process gets to stop after SIGTERM before SIGKILL.
 stop_s=20
@@ -197,20 +202,20 @@ wait_for() {
 actor_args=()
 [[ -n "$actor_config" ]] && actor_args=(--config "$actor_config")
 device=$serial_device
-log "run dir $run_dir, domain $domain, ${twin:+twin ($twin gaps), }policy $policy"
+log "run dir $run_dir, domain $domain${security:+ (secure)}, ${twin:+twin ($twin gaps), }policy $policy"
 if [[ -n "$twin" ]]; then
   device="$run_dir/bench/device"
   mkdir -p "$run_dir/bench"
-  start twin "$bin_dir/gw-twin" "${actor_args[@]}" --domain "$domain" --gaps "$twin" \
+  start twin "$bin_dir/gw-twin" "${actor_args[@]}" "${dds_args[@]}" --gaps "$twin" \
     --link "$device" --run-dir "$run_dir/twin"
   wait_for twin 30 test -e "$device"
 fi
-tracker_args=(run --domain "$domain")
+tracker_args=(run "${dds_args[@]}")
 [[ -n "$tracker_config" ]] && tracker_args=(--config "$tracker_config" "${tracker_args[@]}")
 start tracker "$bin_dir/gw-tracker" "${tracker_args[@]}"
-start manipulator "$bin_dir/gw-manipulator" --domain "$domain" --serial-device "$device"
+start manipulator "$bin_dir/gw-manipulator" "${dds_args[@]}" --serial-device "$device"
 
-testbench_args=("${actor_args[@]}" --domain "$domain" --policy "$policy" --run-dir "$run_dir"
+testbench_args=("${actor_args[@]}" "${dds_args[@]}" --policy "$policy" --run-dir "$run_dir"
                 --videos "$videos")
 [[ -n "$per_branch" ]] && testbench_args+=(--targets-per-branch "$per_branch")
 [[ -n "$targets" ]] && testbench_args+=(--targets "$targets")

@@ -100,7 +100,7 @@ ActorNode::ActorNode(const ActorNodeOptions& o, std::unique_ptr<NavigationTask> 
     : o_(o),
       task_(std::move(task)),
       dims_(task_->dims()),
-      participant_(gw::dds::ParticipantOptionsFor(o.config.dds(),
+      participant_(gw::dds::ParticipantOptionsFor(o.config.dds(), "actor",
                                                   "actor_worker:" + std::to_string(o.actor_id))),
       weights_reader_(participant_.MakeReader<wire::PolicyWeights>()),
       control_reader_(participant_.MakeReader<wire::ActorControl>()),

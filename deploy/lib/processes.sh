@@ -42,3 +42,16 @@ clean_shm() {
   # Shared-memory segments of crashed participants (Fast DDS's own tool removes only unused ones).
   if command -v fastdds >/dev/null 2>&1; then fastdds shm clean >/dev/null 2>&1 || true; fi
 }
+
+# dds_args_for DOMAIN [PKI_DIR]: sets the array dds_args to the DDS flags of every process:
+# the domain, and with a PKI folder (deploy/pki.sh) the secure profile with that folder.
+# Returns 1 when PKI_DIR is no PKI folder.
+dds_args_for() {
+  dds_args=(--domain "$1")
+  [[ -n "${2:-}" ]] || return 0
+  if [[ ! -f "$2/identity_ca.pem" || ! -f "$2/permissions.p7s" ]]; then
+    echo "--security: $2 is no PKI folder (make one with deploy/pki.sh create --out $2)" >&2
+    return 1
+  fi
+  dds_args+=(--transport secure --security-dir "$(cd "$2" && pwd)")
+}

@@ -19,7 +19,9 @@ void AddProcessFlags(CommandLine& cli, const std::string& role) {
 void AddDomainFlags(CommandLine& cli) {
   cli.AddFlag("domain", "N", "DDS domain id 0-232 (overrides dds.domain_id)");
   cli.AddFlag("transport", "PROFILE",
-              "DDS transport profile: loopback or local (overrides dds.transport_profile)");
+              "DDS transport profile: loopback, local or secure (overrides dds.transport_profile)");
+  cli.AddFlag("security-dir", "DIR",
+              "PKI folder of deploy/pki.sh for the secure profile (overrides dds.security_dir)");
   cli.AddSwitch("print-config", "print the effective configuration and exit");
 }
 
@@ -43,8 +45,9 @@ ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role, 
   const pb::FieldDescriptor* dds_field = config->GetDescriptor()->FindFieldByName("dds");
   const bool has_dds = dds_field && dds_field->message_type() ==
                                         gw::config::DdsConfig::descriptor();
-  if ((cli.IsSet("domain") || cli.IsSet("transport")) && !has_dds) {
-    throw UsageError("--domain/--transport: the " + role + " config has no dds section");
+  if ((cli.IsSet("domain") || cli.IsSet("transport") || cli.IsSet("security-dir")) && !has_dds) {
+    throw UsageError("--domain/--transport/--security-dir: the " + role +
+                     " config has no dds section");
   }
   if (has_dds) {
     auto* dds = static_cast<gw::config::DdsConfig*>(
@@ -53,6 +56,10 @@ ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role, 
     if (cli.IsSet("transport")) {
       if (cli.Get("transport").empty()) throw UsageError("--transport expects a profile name");
       dds->set_transport_profile(cli.Get("transport"));
+    }
+    if (cli.IsSet("security-dir")) {
+      if (cli.Get("security-dir").empty()) throw UsageError("--security-dir expects a folder");
+      dds->set_security_dir(cli.Get("security-dir"));
     }
   }
   if (apply_flags) {

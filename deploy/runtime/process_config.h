@@ -1,7 +1,8 @@
 // The conventions every gwnav process follows for its configuration and identity:
 //   --config FILE         protobuf text config; default share/gwnav/config/<role>.pbtxt
 //   --domain N            overrides dds.domain_id
-//   --transport PROFILE   overrides dds.transport_profile (loopback, local, ...)
+//   --transport PROFILE   overrides dds.transport_profile (loopback, local, secure)
+//   --security-dir DIR    overrides dds.security_dir (the PKI folder of the secure profile)
 //   --print-config        prints the effective config (after overrides) and exits 0
 //   --log-level LEVEL     trace|debug|info|warn|error|off
 // A main declares its own flags, calls AddProcessFlags(), parses, then LoadProcessConfig().
@@ -18,7 +19,8 @@
 namespace gw::deploy {
 
 void AddProcessFlags(CommandLine& cli, const std::string& role);
-// Only --domain, --transport and --print-config: for the process subcommand of a program whose
+// Only --domain, --transport, --security-dir and --print-config: for the process subcommand of a
+// program whose
 // --config and --log-level are program flags shared with its offline subcommands.
 void AddDomainFlags(CommandLine& cli);
 
@@ -28,7 +30,8 @@ std::string DefaultConfigPath(const std::string& role);
 
 enum class ConfigAction { kRun, kPrinted };
 
-// Loads --config (or the default) into `config`, applies --domain / --transport to its "dds"
+// Loads --config (or the default) into `config`, applies --domain / --transport /
+// --security-dir to its "dds"
 // field, then `apply_flags` (a main's own flags that override config fields), validates
 // everything (bounds, `extra`, again after apply_flags), and prints it if --print-config was
 // given. Throws gw::config::ConfigError (file:line:col messages) or UsageError.

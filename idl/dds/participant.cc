@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstdlib>
@@ -34,6 +35,7 @@
 #include <sstream>
 
 #include "idl/config/dds.pb.h"
+#include "idl/dds/participant_security.h"
 
 namespace gw::dds {
 
@@ -95,12 +97,15 @@ void EnsureProfilesLoaded(const std::string& path) {
 
 }  // namespace
 
-ParticipantOptions ParticipantOptionsFor(const gw::config::DdsConfig& dds, std::string name) {
+ParticipantOptions ParticipantOptionsFor(const gw::config::DdsConfig& dds, std::string role,
+                                         std::string name) {
   ParticipantOptions options;
   options.domain_id = static_cast<uint32_t>(dds.domain_id());
   options.profile = dds.transport_profile();
   options.profiles_file = dds.profiles_file();
-  options.name = std::move(name);
+  options.security_dir = dds.security_dir();
+  options.name = name.empty() ? role : std::move(name);
+  options.role = std::move(role);
   return options;
 }
 
@@ -173,6 +178,7 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
 
 struct ParticipantCore {
   ParticipantOptions options;
+  bool secure = false;
   DiscoveryListener discovery;
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
@@ -212,6 +218,47 @@ struct ParticipantCore {
 };
 
 }  // namespace detail
+
+namespace {
+
+// Under DDS Security a refused endpoint is almost always a missing grant: say so.
+std::string AccessHint(const detail::ParticipantCore& core, const std::string& verb) {
+  if (!core.secure) return "";
+  return ": DDS Security does not let role '" + core.options.role + "' " + verb +
+         " it (its grant in " + core.options.security_dir + "/permissions.p7s)";
+}
+
+// Adds the role's credentials to a secure profile's QoS; refuses a PKI folder for a profile
+// without security. Returns whether the profile is secure.
+bool ApplySecurity(const ParticipantOptions& options, fdds::DomainParticipantQos* qos) {
+  auto& properties = qos->properties().properties();
+  const bool secure = std::any_of(properties.begin(), properties.end(),
+                                  [](const auto& p) { return p.name() == kAuthPluginProperty; });
+  if (!secure) {
+    if (!options.security_dir.empty()) {
+      throw DdsError("DDS transport profile '" + options.profile +
+                     "' has no DDS Security, but a "
+                     "PKI folder was given (" +
+                     options.security_dir +
+                     "): use --transport secure "
+                     "or drop the folder");
+    }
+    return false;
+  }
+  if (options.security_dir.empty()) {
+    throw DdsError("DDS transport profile '" + options.profile +
+                   "' runs DDS Security and needs "
+                   "a PKI folder (--security-dir D or dds.security_dir; make one with "
+                   "deploy/pki.sh create --out D)");
+  }
+  for (auto& [name, value] :
+       SecurityProperties(SecurityFilesFor(options.security_dir, options.role))) {
+    properties.emplace_back(name, value);
+  }
+  return true;
+}
+
+}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Writer
@@ -380,13 +427,24 @@ Participant::Participant(const ParticipantOptions& options) {
                    " (expected a <participant profile_name=...>, e.g. loopback or local)");
   }
   if (!options.name.empty()) qos.name(options.name);
+  const bool secure = ApplySecurity(options, &qos);
 
   auto core = std::make_shared<detail::ParticipantCore>();
   core->options = options;
   core->options.profiles_file = profiles_file;
+  core->secure = secure;
   // If anything below throws, ~ParticipantCore deletes whatever was created.
   core->participant = factory->create_participant(options.domain_id, qos, &core->discovery,
                                                   fdds::StatusMask::none());
+  if (!core->participant && secure) {
+    // Fast DDS validates the local credentials here and logs the reason above.
+    throw DdsError("DDS Security refused the credentials of role '" + options.role + "' in " +
+                   options.security_dir + " on domain " + std::to_string(options.domain_id) +
+                   ": a certificate expired or not yet valid, not signed by identity_ca.pem, a "
+                   "key that does not match, or permissions without a valid grant for this "
+                   "role on this domain (deploy/pki.sh check " +
+                   options.security_dir + " says which)");
+  }
   if (!core->participant) {
     throw DdsError("could not create a DDS participant on domain " +
                    std::to_string(options.domain_id) + " with profile '" + options.profile + "'");
@@ -404,6 +462,7 @@ Participant::~Participant() = default;
 
 uint32_t Participant::domain_id() const { return core_->options.domain_id; }
 const std::string& Participant::profile() const { return core_->options.profile; }
+bool Participant::secure() const { return core_->secure; }
 
 UntypedWriter Participant::MakeUntypedWriter(const TopicDescriptor& descriptor,
                                              std::string_view profile,
@@ -422,7 +481,7 @@ UntypedWriter Participant::MakeUntypedWriter(const TopicDescriptor& descriptor,
                                                                   &impl->listener);
   if (!impl->writer) {
     throw DdsError("could not create a DDS writer on '" + topic->get_name() + "' with profile '" +
-                   profile_name + "'");
+                   profile_name + "'" + AccessHint(*core_, "publish"));
   }
   return UntypedWriter(std::move(impl));
 }
@@ -444,7 +503,7 @@ UntypedReader Participant::MakeUntypedReader(const TopicDescriptor& descriptor,
                                                                    &impl->listener);
   if (!impl->reader) {
     throw DdsError("could not create a DDS reader on '" + topic->get_name() + "' with profile '" +
-                   profile_name + "'");
+                   profile_name + "'" + AccessHint(*core_, "subscribe to"));
   }
   return UntypedReader(std::move(impl));
 }

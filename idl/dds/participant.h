@@ -10,8 +10,12 @@
 //    so endpoints may outlive the Participant object; the DDS entities are deleted in the
 //    right order regardless. Listeners are detached before their entity is deleted, and no
 //    lock of ours is held while Fast DDS deletes an entity (2.9.1 deadlocks otherwise).
-//  - Errors (bad domain, unknown profile, missing profiles file) throw DdsError naming the
-//    profile, file or value.
+//  - A profile whose XML sets the DDS Security plugins (e.g. "secure") needs a PKI folder and a
+//    role (participant_security.h): the participant presents that role's certificate and
+//    permissions. A PKI folder given to a profile without security is an error, not ignored:
+//    whoever set it meant the participant to be secure.
+//  - Errors (bad domain, unknown profile, missing profiles file, missing or refused credentials)
+//    throw DdsError naming the profile, file or value.
 // Thread-safety: all methods may be called from any thread.
 #pragma once
 
@@ -51,11 +55,17 @@ struct ParticipantOptions {
   std::string profile = "loopback";  // <participant profile_name=...> in the profiles file
   std::string name;                  // shown to other participants, e.g. "actor_worker:3"
   std::string profiles_file;         // empty: ResolveProfilesFile()
+  // DDS Security, used only by a secure profile: the PKI folder (deploy/pki.sh) and the role
+  // whose credentials this participant presents (one of kSecurityRoles).
+  std::string security_dir;
+  std::string role;
 };
 
 // The options of a process's participant from its config's dds block (domain, transport
-// profile, profiles file) and the name it shows to the others.
-ParticipantOptions ParticipantOptionsFor(const gw::config::DdsConfig& dds, std::string name);
+// profile, profiles file, PKI folder), the role it has under DDS Security, and the name it shows
+// to the others (empty: the role).
+ParticipantOptions ParticipantOptionsFor(const gw::config::DdsConfig& dds, std::string role,
+                                         std::string name = {});
 
 // The profiles file to load: $GWNAV_QOS_PROFILES if set, else share/gwnav/qos_profiles.xml
 // next to the running executable's bin/ folder, else the copy in the source tree.
@@ -89,6 +99,8 @@ class Participant {
 
   uint32_t domain_id() const;
   const std::string& profile() const;
+  // Whether the profile runs DDS Security (authentication, access control, encryption).
+  bool secure() const;
 
   // Endpoints for wire type T with its default profile from the topic table, or a named one.
   template <class T>

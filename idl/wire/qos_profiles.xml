@@ -12,7 +12,14 @@
                segment) plus the same UDPv4 loopback transport for discovery and as fallback.
                Faster for big samples, but 2.9.1 shared memory does not reconnect to a peer that
                crashed and restarted: use it for processes that stop cleanly.
-  Both raise maxInitialPeersRange to 64 so up to 64 participants on one host find each other
+    secure     the loopback transport with DDS Security's built-in plugins: PKI-DH authentication,
+               Access-Permissions (signed governance and permissions) and AES-GCM-GMAC
+               cryptography. The plugins are named here; the files (which CA, which role's
+               certificate, key and permissions) are added by the code from the PKI folder that
+               deploy/pki.sh makes (idl/dds/participant_security.h). Discovery is the same
+               simple discovery with unicast initial peers as loopback: Fast DDS 2.9.1 does not
+               combine Security with the Discovery Server (2.10 does).
+  All raise maxInitialPeersRange to 64 so up to 64 participants on one host find each other
   (the default 4 only reaches participant ids 0-3), and use 4 MiB socket buffers (7 k against
   27-35 k msg/s for 1 KB reliable samples between two processes on a 2-core machine).
 
@@ -64,6 +71,37 @@
         <userTransports>
           <transport_id>gw_udp_loopback</transport_id>
         </userTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="secure">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>gw_udp_loopback</transport_id>
+        </userTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
       </rtps>
     </participant>
 

@@ -56,7 +56,9 @@ class RawTerminal {
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-teleop", "The operator's console for the wire manipulator.");
   cli.AddFlag("domain", "N", "DDS domain id", "0");
-  cli.AddFlag("transport", "PROFILE", "DDS transport profile", "loopback");
+  cli.AddFlag("transport", "PROFILE", "DDS transport profile (loopback, local, secure)",
+              "loopback");
+  cli.AddFlag("security-dir", "DIR", "PKI folder of deploy/pki.sh for the secure profile");
   cli.AddFlag("jog-mm-s", "V", "jog speed", "2");
   cli.AddFlag("jog-rad-s", "W", "jog rotation speed", "1");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "warn");
@@ -68,6 +70,8 @@ int main(int argc, char** argv) {
     po.domain_id = static_cast<uint32_t>(cli.GetInt("domain", 0, gw::dds::kMaxDomainId));
     po.profile = cli.Get("transport");
     po.name = "teleop";
+    po.role = "teleop";
+    po.security_dir = cli.Get("security-dir");
     RawTerminal terminal;
     gw::dds::Participant participant(po);
     auto writer =

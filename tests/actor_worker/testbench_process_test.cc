@@ -21,11 +21,10 @@
 #include "actor_worker/task/evaluation_report.h"
 #include "actor_worker/testbench/bench_targets.h"
 #include "idl/dds/participant.h"
-#include "learner/learning/onnx_export.h"
-#include "learner/learning/policy.h"
 #include "sim_core/anatomy/vessel_file.h"
 #include "tests/support/child_process.h"
 #include "tests/support/edited_config.h"
+#include "tests/support/push_policy.h"
 #include "tests/support/test_participant.h"
 
 namespace {
@@ -37,33 +36,7 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPeriodS = 1.0 / 7.5;
-constexpr double kPushFraction = 0.8;  // of the task's 10 mm/s
-
-// A policy that pushes at 8 mm/s and does not turn, whatever it sees: zero weights, the output
-// layer's bias atanh(0.8). Exported as the learner exports a trained one.
-std::string WritePushPolicy(const std::string& dir) {
-  gw::learner::PolicySnapshot s;
-  const int observation = 37, goal = 2;  // the default task's observation and goal input
-  s.version = 7;
-  s.actor_shape = {observation + goal, {16}, 2, gw::learner::OutputActivation::kTanh};
-  s.actor_parameters = gw::learner::VectorF::Zero(s.actor_shape.ParameterCount());
-  s.actor_parameters[s.actor_parameters.size() - 1] = std::atanh(kPushFraction);
-  s.observation_mean = gw::learner::VectorF::Zero(observation);
-  s.observation_std = gw::learner::VectorF::Ones(observation);
-  s.goal_mean = gw::learner::VectorF::Zero(goal);
-  s.goal_std = gw::learner::VectorF::Ones(goal);
-  s.action_low = gw::learner::VectorF(2);
-  s.action_low << -6.28f, -10.0f;
-  s.action_high = -s.action_low;
-  gw::learner::Policy check(s);  // the layout guess above, checked: (0, 0.8) for any input
-  const gw::learner::VectorF a =
-      check.Act(gw::learner::VectorF::Ones(observation), gw::learner::VectorF::Ones(goal));
-  if (std::abs(a[0]) > 1e-6 || std::abs(a[1] - kPushFraction) > 1e-5)
-    throw std::runtime_error("the push policy does not push");
-  const std::string path = dir + "/push.onnx";
-  gw::learner::ExportPolicyOnnx(s, path, "gwnav actor, policy version 7");
-  return path;
-}
+using t::WritePushPolicy;
 
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
   std::ifstream in(path);
@@ -139,15 +112,33 @@ TEST(TestbenchProcess, TheScriptRunsEpisodesOnTheTwinAndLeavesAReportAndVideos) 
   EXPECT_TRUE(fs::exists(run + "/eval/trajectories.png"));
   EXPECT_NE(ReadFile(run + "/eval/report.txt").find("the bench's verdict is the truth's in"),
             std::string::npos);
-  // A video per episode, readable, a frame per step plus the verdict held for a second.
+  // A video per episode, readable, a frame per step plus the verdict held for a second. A step
+  // whose image the testbench did not get (FluoroFrame is best effort: a loaded machine drops
+  // one now and then) is left out and counted: every step is either in a video or counted.
+  int video_frames = 0, step_frames = 0;
   for (int e = 0; e < 3; ++e) {
     char name[64];
     std::snprintf(name, sizeof name, "/videos/episode_%03d.avi", e);
     cv::VideoCapture video(run + name);
     ASSERT_TRUE(video.isOpened()) << name;
-    const double frames = std::stod(episodes[e + 1][Column(episodes[0], "steps")]) + 1 + 7;
-    EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), frames) << name;
+    const int steps = std::stoi(episodes[e + 1][Column(episodes[0], "steps")]);
+    const int frames = static_cast<int>(video.get(cv::CAP_PROP_FRAME_COUNT));
+    EXPECT_LE(frames, steps + 1 + 7) << name;
+    EXPECT_GE(frames, (steps + 1) / 2 + 7) << name << ": most of its frames are missing";
+    video_frames += frames - 7;
+    step_frames += steps + 1;
   }
+  const std::string log = ReadFile(run + "/logs/testbench.log");
+  int written = -1, left_out = -1;
+  const size_t at = log.find(" video frames, ");
+  ASSERT_NE(at, std::string::npos) << log;
+  const size_t open = log.rfind('(', at);
+  ASSERT_EQ(std::sscanf(log.c_str() + log.find(", ", open) + 2, "%d video frames, %d left out",
+                        &written, &left_out),
+            2)
+      << log;
+  EXPECT_EQ(written, video_frames);
+  EXPECT_EQ(written + left_out, step_frames);
   // The twin's record, the logs, and nothing left running or recorded.
   EXPECT_TRUE(fs::exists(run + "/twin/twin_truth.csv"));
   for (const char* log : {"twin", "tracker", "manipulator", "testbench"})

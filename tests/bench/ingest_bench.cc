@@ -5,7 +5,9 @@
 // what LearnerNode does with each: take, EpisodeAssembler::Add (every check), Learner::Ingest
 // (normaliser update, replay insert). No DDPG updates run: this is the ingest capacity.
 // Prints one JSON object: chunks_per_s, transitions_per_s, refused, and the seconds measured.
-// Usage: ingest_bench [--seconds S] [--domain N]
+// --transport secure --security-dir D (a PKI folder of deploy/pki.sh): the same over DDS
+// Security (the writer as the actor role, the reader as the learner), for security's cost.
+// Usage: ingest_bench [--seconds S] [--domain N] [--transport PROFILE] [--security-dir D]
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -33,6 +35,8 @@ int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("ingest_bench", "Learner ingest capacity over loopback DDS.");
   cli.AddFlag("seconds", "S", "measurement time", "10");
   cli.AddFlag("domain", "N", "DDS domain", "99");
+  cli.AddFlag("transport", "PROFILE", "DDS transport profile", "loopback");
+  cli.AddFlag("security-dir", "DIR", "PKI folder of deploy/pki.sh (secure profile)");
   try {
     if (!cli.Parse(argc, argv)) {
       std::cout << cli.Usage();
@@ -50,9 +54,13 @@ int main(int argc, char** argv) {
 
     gw::dds::ParticipantOptions options;
     options.domain_id = static_cast<uint32_t>(cli.GetInt("domain", 0, 232));
+    options.profile = cli.Get("transport");
+    options.security_dir = cli.Get("security-dir");
     options.name = "ingest_bench-reader";
+    options.role = "learner";
     gw::dds::Participant reader_side(options);
     options.name = "ingest_bench-writer";
+    options.role = "actor";
     gw::dds::Participant writer_side(options);
     auto reader = reader_side.MakeReader<wire::EpisodeChunk>();
     auto writer = writer_side.MakeWriter<wire::EpisodeChunk>();
@@ -104,10 +112,10 @@ int main(int argc, char** argv) {
     stop = true;
     flood.join();
     std::printf(
-        "{\"seconds\": %.1f, \"chunks_per_s\": %.1f, \"transitions_per_s\": %.0f, \"refused\": "
-        "%lld, "
-        "\"chunk_steps\": 300}\n",
-        elapsed, chunks / elapsed, transitions / elapsed, static_cast<long long>(refused));
+        "{\"transport\": \"%s\", \"seconds\": %.1f, \"chunks_per_s\": %.1f, "
+        "\"transitions_per_s\": %.0f, \"refused\": %lld, \"chunk_steps\": 300}\n",
+        options.profile.c_str(), elapsed, chunks / elapsed, transitions / elapsed,
+        static_cast<long long>(refused));
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "ingest_bench: " << e.what() << "\n";

@@ -8,6 +8,8 @@
 //    --weights-floats parameters (default 150,000 = 0.6 MB) at 10 Hz to --readers processes;
 //    latency = reader's receive time - writer's source timestamp (same host, same clock).
 //    Reported per delivery (p50, p99) and per version until the last reader had it.
+//  - With --security-dir D (a PKI folder of deploy/pki.sh) the same over the "secure" profile
+//    (DDS Security: signed chunks and weights), for the cost of security beside loopback.
 // Child processes are this executable again with --role; all are ended by recorded pid.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -40,12 +42,20 @@ namespace t = gw::testing;
 
 constexpr uint32_t kChunkSteps = 300;
 
+// The PKI folder of the secure profile (--security-dir), empty without it.
+std::string g_security_dir;
+
+// `role` is the DDS Security role the participant presents on the secure profile.
 gw::dds::ParticipantOptions Options(int domain, const std::string& transport,
-                                    const std::string& name) {
+                                    const std::string& name, const std::string& role) {
   gw::dds::ParticipantOptions options;
   options.domain_id = static_cast<uint32_t>(domain);
   options.profile = transport;
   options.name = name;
+  if (transport == "secure") {
+    options.security_dir = g_security_dir;
+    options.role = role;
+  }
   return options;
 }
 
@@ -65,7 +75,8 @@ double Percentile(std::vector<double> values, double q) {
 // ---- child roles --------------------------------------------------------------------------
 
 int RunChunkWriter(int domain, const std::string& transport, int id, double seconds) {
-  gw::dds::Participant participant(Options(domain, transport, "chunk_writer" + std::to_string(id)));
+  gw::dds::Participant participant(
+      Options(domain, transport, "chunk_writer" + std::to_string(id), "actor"));
   auto writer = participant.MakeWriter<gw::rl::v2::EpisodeChunk>();
   if (!writer.WaitForMatchedReaders(1, 30s)) return 1;
   auto chunk = t::MakeEpisodeChunk(static_cast<uint64_t>(id), kChunkSteps);
@@ -83,7 +94,7 @@ int RunChunkWriter(int domain, const std::string& transport, int id, double seco
 
 int RunWeightsReader(int domain, const std::string& transport, int id, int count) {
   gw::dds::Participant participant(
-      Options(domain, transport, "weights_reader" + std::to_string(id)));
+      Options(domain, transport, "weights_reader" + std::to_string(id), "actor"));
   auto reader = participant.MakeReader<gw::rl::v2::PolicyWeights>();
   std::cout << "ready" << std::endl;
   const auto give_up = Clock::now() + 60s;
@@ -114,12 +125,14 @@ struct ChunkFigures {
 };
 
 std::vector<std::string> ChildBase(const std::string& self, int domain, const std::string& t) {
-  return {self, "--domain", std::to_string(domain), "--transport", t};
+  std::vector<std::string> args = {self, "--domain", std::to_string(domain), "--transport", t};
+  if (!g_security_dir.empty()) args.insert(args.end(), {"--security-dir", g_security_dir});
+  return args;
 }
 
 ChunkFigures MeasureChunks(const std::string& self, const std::string& dir, int domain,
                            const std::string& transport, int writers, double window_s) {
-  gw::dds::Participant participant(Options(domain, transport, "chunk_reader"));
+  gw::dds::Participant participant(Options(domain, transport, "chunk_reader", "learner"));
   auto reader = participant.MakeReader<gw::rl::v2::EpisodeChunk>();
   const double warmup_s = 1.0;
   std::vector<std::unique_ptr<t::ChildProcess>> children;
@@ -170,7 +183,7 @@ struct WeightsFigures {
 WeightsFigures MeasureWeights(const std::string& self, const std::string& dir, int domain,
                               const std::string& transport, int readers, int count,
                               size_t floats) {
-  gw::dds::Participant participant(Options(domain, transport, "weights_writer"));
+  gw::dds::Participant participant(Options(domain, transport, "weights_writer", "learner"));
   auto writer = participant.MakeWriter<gw::rl::v2::PolicyWeights>();
   std::vector<std::unique_ptr<t::ChildProcess>> children;
   for (int i = 0; i < readers; ++i) {
@@ -242,6 +255,7 @@ int main(int argc, char** argv) {
   cli.AddFlag("weights-floats", "N", "PolicyWeights parameter count", "150000");
   cli.AddFlag("weights-count", "N", "PolicyWeights versions published", "40");
   cli.AddFlag("transport", "PROFILE", "(child roles) transport profile", "loopback");
+  cli.AddFlag("security-dir", "DIR", "PKI folder of deploy/pki.sh: measure the secure profile too");
   cli.AddFlag("role", "ROLE", "(internal) chunk-writer | weights-reader");
   cli.AddFlag("id", "N", "(internal) child index", "0");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
@@ -253,6 +267,7 @@ int main(int argc, char** argv) {
     gw::deploy::ShutdownSignal::Install();
     const int domain = static_cast<int>(cli.GetInt("domain", 0, gw::dds::kMaxDomainId));
     const std::string role = cli.Get("role");
+    g_security_dir = cli.Get("security-dir");
     gw::deploy::InitLogging(role.empty() ? "wire_bench" : role,
                             static_cast<int>(cli.GetInt("id", 0, 1000)),
                             role.empty() ? cli.Get("log-level") : "warn");
@@ -277,7 +292,9 @@ int main(int argc, char** argv) {
 
     std::map<std::string, ChunkFigures> chunks;
     std::map<std::string, WeightsFigures> weights;
-    for (const std::string transport : {"loopback", "local"}) {
+    std::vector<std::string> transports = {"loopback", "local"};
+    if (!g_security_dir.empty()) transports.push_back("secure");
+    for (const std::string& transport : transports) {
       spdlog::info("EpisodeChunk: {} writers -> 1 reader over '{}' ({} s window)", writers,
                    transport, window_s);
       chunks[transport] = MeasureChunks(self, dir, domain, transport, writers, window_s);
