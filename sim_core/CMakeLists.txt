@@ -1,6 +1,6 @@
 # sim_core: the guidewire simulator, in layers (docs/architecture.md, docs/layers.md):
 #   sim_anatomy  vessel trees: the tree, its JSON file, the built-in porcine liver models
-#   sim_control  the action commanded at the wire's base and its limits (header only)
+#   sim_control  the action commanded at the wire's base, its limits, action CSV files
 #   sim_imaging  the C-arm projection, synthetic fluoroscopy, scene pictures, tracking points
 #   sim_physics  the rod: wire model, energies, Newton step, linear solvers, the Simulator
 #   sim_probes   scripted manoeuvres over the simulator (turn-then-push, steer-to-branch)
@@ -20,8 +20,9 @@ target_include_directories(sim_anatomy PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(sim_anatomy PUBLIC Eigen3::Eigen)
 target_compile_options(sim_anatomy PRIVATE ${GWNAV_WARNINGS})
 
-add_library(sim_control INTERFACE)
-target_include_directories(sim_control INTERFACE ${CMAKE_SOURCE_DIR})
+add_library(sim_control STATIC control/action_csv.cc)
+target_include_directories(sim_control PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(sim_control PRIVATE ${GWNAV_WARNINGS})
 
 add_library(sim_imaging STATIC
   imaging/carm.cc

@@ -140,7 +140,7 @@ std::string EpisodeAssembler::Check(const EpisodeChunk& c, uint64_t newest_polic
            (c.is_last() ? " on the last chunk" : " before the last chunk");
   }
   if (c.outcome() == gw::rl::v2::OUTCOME_SIM_ERROR) return "an episode the simulator failed";
-  if (static_cast<int>(c.outcome()) > gw::rl::v2::OUTCOME_SIM_ERROR) {
+  if (static_cast<int>(c.outcome()) > static_cast<int>(gw::rl::v2::OUTCOME_SIM_ERROR)) {
     return "unknown outcome " + std::to_string(static_cast<int>(c.outcome()));
   }
   for (const auto* v : {&c.desired_goal(), &c.observation(), &c.achieved_goal(), &c.action(),
@@ -197,7 +197,7 @@ EpisodeAssembler::Result EpisodeAssembler::Add(const EpisodeChunk& c,
       ++counters_.episodes_dropped;
       s.partial.reset();
     }
-    s.partial.emplace();
+    s.partial = Partial{};  // not emplace(): clang finds Partial not default-constructible here
     s.partial->episode_id = c.episode_id();
     s.partial->policy_version = c.policy_version();
     s.partial->desired_goal = c.desired_goal();

@@ -66,7 +66,7 @@ class Parser {
         if (pos_ >= text_.size() || text_[pos_] != '"') Fail("expected a string key");
         std::string key = ParseString();
         Expect(':');
-        v.object.emplace_back(std::move(key), ParseValue(depth + 1));
+        v.object.push_back(JsonMember{std::move(key), ParseValue(depth + 1)});
         SkipSpace();
         if (pos_ < text_.size() && text_[pos_] == ',') {
           Advance();

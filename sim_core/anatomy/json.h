@@ -16,6 +16,8 @@ class JsonError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+struct JsonMember;
+
 struct JsonValue {
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject };
   Kind kind = Kind::kNull;
@@ -23,11 +25,18 @@ struct JsonValue {
   double number = 0;
   std::string string;
   std::vector<JsonValue> array;
-  std::vector<std::pair<std::string, JsonValue>> object;  // in file order
+  // In file order. A member type of its own, not std::pair: a pair of an incomplete type
+  // inside its own definition is rejected by clang with libstdc++ (the fuzz build).
+  std::vector<JsonMember> object;
   int line = 0, column = 0;
 
   const JsonValue* Find(const std::string& key) const;
   static const char* KindName(Kind kind);
+};
+
+struct JsonMember {
+  std::string key;
+  JsonValue value;
 };
 
 JsonValue ParseJson(const std::string& text, const std::string& source);

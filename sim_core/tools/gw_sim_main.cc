@@ -34,6 +34,7 @@
 #include "deploy/runtime/run_main.h"
 #include "idl/config/actor_worker.pb.h"
 #include "sim_core/anatomy/vessel_file.h"
+#include "sim_core/control/action_csv.h"
 #include "sim_core/imaging/field_of_view.h"
 #include "sim_core/imaging/fluoroscopy.h"
 #include "sim_core/imaging/scene_picture.h"
@@ -52,37 +53,6 @@ class FileError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-std::vector<Action> ReadActions(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw FileError(path + ": cannot open the action file");
-  std::string line;
-  auto trim = [](std::string s) {
-    s.erase(std::remove_if(s.begin(), s.end(), [](char c) { return c == ' ' || c == '\r'; }),
-            s.end());
-    return s;
-  };
-  if (!std::getline(file, line) || trim(line) != "rotation_rad_s,translation_mm_s") {
-    throw FileError(path + ":1: the header must be 'rotation_rad_s,translation_mm_s', got '" +
-                    trim(line) + "'");
-  }
-  std::vector<Action> actions;
-  for (int number = 2; std::getline(file, line); ++number) {
-    const std::string row = trim(line);
-    if (row.empty()) continue;
-    std::istringstream in(row);
-    Action a;
-    char comma = 0;
-    std::string rest;
-    if (!(in >> a.rotation_rad_s >> comma >> a.translation_mm_s) || comma != ',' || (in >> rest)) {
-      throw FileError(path + ":" + std::to_string(number) +
-                      ": expected two numbers 'rotation_rad_s,translation_mm_s', got '" + row +
-                      "'");
-    }
-    actions.push_back(a);
-  }
-  return actions;
-}
 
 gw::config::WireConfig ReadWire(const std::string& name_or_path) {
   if (name_or_path == "radifocus_m" || name_or_path == "steve_parity") {
@@ -149,7 +119,7 @@ int Run(const gw::deploy::CommandLine& cli) {
 
   const std::string source = cli.Get("actions");
   std::vector<Action> script;
-  if (source != "random" && source != "wiggle") script = ReadActions(source);
+  if (source != "random" && source != "wiggle") script = gw::sim::ReadActionCsv(source);
   int steps = static_cast<int>(cli.GetInt("steps", 1, 10000000));
   if (!script.empty() && (!cli.IsSet("steps") || steps > static_cast<int>(script.size()))) {
     steps = static_cast<int>(script.size());

@@ -160,7 +160,7 @@ TEST(GwSimCli, BadActionFileNamesTheLine) {
   t::ChildProcess run({GwSim(), "run", "--actions", dir + "/actions.csv", "--out", dir + "/out"},
                       dir + "/log.txt");
   EXPECT_EQ(run.WaitExit(60s), 1);
-  EXPECT_NE(run.Output().find(dir + "/actions.csv:3: expected two numbers "
+  EXPECT_NE(run.Output().find(dir + "/actions.csv:3: expected two finite numbers "
                                     "'rotation_rad_s,translation_mm_s', got '1.0;2'"),
             std::string::npos)
       << run.Output();
