@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command (and .ci/run): set-up (missing Debian packages, configure, build),
-# then every unit and integration test through CTest. Exits non-zero on any failure.
+# then every unit and integration test through CTest (the fuzz targets' corpora replayed among
+# them), then a short libFuzzer run of each fuzz target (deploy/fuzz.sh, its own clang build).
+# Exits non-zero on any failure.
 #
 # Usage: deploy/test.sh [setup.sh flags, e.g. --sanitize --build-dir build-asan]
 set -euo pipefail
@@ -28,6 +30,9 @@ cd "$build_dir"
 status=0
 TMPDIR="$test_tmp" ctest --output-on-failure --no-tests=error -j "$(nproc)" -L 'unit|integration' ||
   status=$?
+
+echo "[test] fuzzing each target for 5 s (deploy/fuzz.sh)"
+"$repo_root/deploy/fuzz.sh" --seconds 5 --build-dir "$build_dir-fuzz" || status=1
 
 left=$(find "$test_tmp" -mindepth 1 -maxdepth 1 -printf '%f\n' | sort)
 if [[ -n "$left" ]]; then
