@@ -4,13 +4,14 @@
 
 #include "gw_rlPubSubTypes.h"
 #include "gw_tbPubSubTypes.h"
+#include "idl/dds/checked_type_support.h"
 
 namespace gw::dds {
 namespace {
 
 template <class PubSub>
 eprosima::fastdds::dds::TopicDataType* Make() {
-  return new PubSub();
+  return new CheckedTypeSupport<PubSub>();
 }
 
 }  // namespace

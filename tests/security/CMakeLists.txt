@@ -1,7 +1,7 @@
 # DDS Security: the secure profile and deploy/pki.sh against the attacks they exist for.
-gwnav_test(secure_domain_test security SOURCES secure_domain_test.cc LIBS idl runtime TIMEOUT 180)
+gwnav_test(secure_domain_test integration SOURCES secure_domain_test.cc LIBS idl runtime TIMEOUT 180)
 add_dependencies(secure_domain_test gw-manipulator)
-gwnav_test(secure_processes_test security SOURCES secure_processes_test.cc
+gwnav_test(secure_processes_test integration SOURCES secure_processes_test.cc
            LIBS actor_testbench learning idl idl_config runtime TIMEOUT 300)
 add_dependencies(secure_processes_test gw-learner gw-actor gw-testbench gw-twin gw-tracker
                  gw-manipulator)
