@@ -236,19 +236,15 @@ bool ApplySecurity(const ParticipantOptions& options, fdds::DomainParticipantQos
                                   [](const auto& p) { return p.name() == kAuthPluginProperty; });
   if (!secure) {
     if (!options.security_dir.empty()) {
-      throw DdsError("DDS transport profile '" + options.profile +
-                     "' has no DDS Security, but a "
-                     "PKI folder was given (" +
-                     options.security_dir +
-                     "): use --transport secure "
-                     "or drop the folder");
+      throw DdsError("DDS transport profile '" + options.profile + "' has no DDS Security, " +
+                     "but a PKI folder was given (" + options.security_dir +
+                     "): use --transport secure or drop the folder");
     }
     return false;
   }
   if (options.security_dir.empty()) {
-    throw DdsError("DDS transport profile '" + options.profile +
-                   "' runs DDS Security and needs "
-                   "a PKI folder (--security-dir D or dds.security_dir; make one with "
+    throw DdsError("DDS transport profile '" + options.profile + "' runs DDS Security and " +
+                   "needs a PKI folder (--security-dir D or dds.security_dir; make one with " +
                    "deploy/pki.sh create --out D)");
   }
   for (auto& [name, value] :

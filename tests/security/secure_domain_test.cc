@@ -141,6 +141,33 @@ TEST_F(SecureDomain, PkiFolderHoldsEveryRoleAndNoCaKey) {
   EXPECT_THROW(gw::dds::SecurityFilesFor(pki, "intruder"), gw::dds::DdsError);
 }
 
+// Each half-secure configuration is an error that says what is missing, never a silently plain
+// participant.
+TEST_F(SecureDomain, AMissingFolderRoleOrProfileIsNamed) {
+  auto message = [](const gw::dds::ParticipantOptions& options) -> std::string {
+    try {
+      gw::dds::Participant participant(options);
+    } catch (const gw::dds::DdsError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  gw::dds::ParticipantOptions no_folder = Secure("learner");
+  no_folder.security_dir.clear();
+  EXPECT_NE(message(no_folder).find("runs DDS Security and needs a PKI folder"), std::string::npos)
+      << message(no_folder);
+  gw::dds::ParticipantOptions plain_with_folder = Secure("learner");
+  plain_with_folder.profile = "loopback";
+  EXPECT_NE(message(plain_with_folder).find("'loopback' has no DDS Security, but a PKI folder"),
+            std::string::npos)
+      << message(plain_with_folder);
+  EXPECT_NE(message(Secure("intruder")).find("'intruder' is no role"), std::string::npos)
+      << message(Secure("intruder"));
+  EXPECT_NE(message(Secure("learner", "nowhere")).find("nowhere/identity_ca.pem not found"),
+            std::string::npos)
+      << message(Secure("learner", "nowhere"));
+}
+
 TEST_F(SecureDomain, RolesExchangeWhatTheirGrantsAllow) {
   gw::dds::Participant learner(Secure("learner")), actor(Secure("actor"));
   gw::dds::Participant testbench(Secure("testbench")), manipulator(Secure("manipulator"));
