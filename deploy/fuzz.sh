@@ -35,17 +35,24 @@ done
 [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || die_usage "--seconds expects a positive integer, got '$seconds'"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (Debian packages clang, libclang-rt-dev)" >&2; exit 1; }
 
-targets=(config vessel_json action_csv episode_chunk policy_weights fluoro_frame device_protocol)
-if [[ -n "$only" ]]; then
-  [[ " ${targets[*]} " == *" $only "* ]] || die_usage "--target: no target '$only' (${targets[*]})"
-  targets=("$only")
-fi
-
 log "building the fuzz targets into $build_dir (clang, libFuzzer, ASan + UBSan)"
 cmake -S "$repo_root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGWNAV_FUZZ=ON \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ >/dev/null
 cmake --build "$build_dir" -j "$jobs" --target fuzz_targets >"$build_dir/build.log" 2>&1 ||
   { tail -30 "$build_dir/build.log" >&2; echo "fuzz.sh: the build failed ($build_dir/build.log)" >&2; exit 1; }
+
+# The targets and their seed folders, one file each, as tests/fuzz/CMakeLists.txt lists them.
+targets=()
+for seeds_file in "$build_dir"/fuzz/*.seeds; do
+  [[ -e "$seeds_file" ]] || continue
+  name=${seeds_file##*/}
+  targets+=("${name%.seeds}")
+done
+[[ ${#targets[@]} -gt 0 ]] || { echo "fuzz.sh: no fuzz targets in $build_dir/fuzz/" >&2; exit 1; }
+if [[ -n "$only" ]]; then
+  [[ " ${targets[*]} " == *" $only "* ]] || die_usage "--target: no target '$only' (${targets[*]})"
+  targets=("$only")
+fi
 
 work=$(mktemp -d)
 trap 'rm -rf -- "$work"' EXIT
@@ -54,8 +61,7 @@ artifacts=${keep:-$PWD}
 failed=0
 printf '%-16s %12s %10s %8s %8s %8s\n' target executions exec/s edges features corpus
 for name in "${targets[@]}"; do
-  seeds=("$repo_root/tests/fuzz/corpus/$name")
-  [[ "$name" == config ]] && seeds+=("$repo_root/deploy/config")
+  mapfile -t seeds < <(grep -v '^$' "$build_dir/fuzz/$name.seeds")
   corpus=${keep:+$keep/$name}
   corpus=${corpus:-$work/$name}
   mkdir -p "$corpus"

@@ -73,9 +73,9 @@ subscribes() {
 # cheaper for the 1.2 MB weights, but Fast DDS 2.9.1 cannot decode it: with
 # data_protection_kind SIGN the learner logged "Error decoding encoded payload" for every
 # ActorStatus and saw no actor at all (2-actor cluster), while ENCRYPT works. Endpoint
-# discovery is encrypted too;
-# the topic names are still readable in the handshake, which carries each participant's signed
-# permissions document (that is how DDS Security works), so they are no secret.
+# discovery is encrypted too; the topic names are still readable in the handshake, which carries
+# each participant's signed permissions document (that is how DDS Security works), so they are
+# no secret.
 topic_rule() {  # expression metadata-protection-kind data-protection-kind
   cat <<EOF
         <topic_rule>

@@ -19,9 +19,9 @@
 namespace gw::deploy {
 
 void AddProcessFlags(CommandLine& cli, const std::string& role);
-// Only --domain, --transport, --security-dir and --print-config: for the process subcommand of a
-// program whose
-// --config and --log-level are program flags shared with its offline subcommands.
+// Only --domain, --transport, --security-dir and --print-config: for the process subcommand of
+// a program whose --config and --log-level are program flags shared with its offline
+// subcommands.
 void AddDomainFlags(CommandLine& cli);
 
 // The default config file of a role: share/gwnav/config/<role>.pbtxt beside bin/, else the copy
@@ -31,10 +31,10 @@ std::string DefaultConfigPath(const std::string& role);
 enum class ConfigAction { kRun, kPrinted };
 
 // Loads --config (or the default) into `config`, applies --domain / --transport /
-// --security-dir to its "dds"
-// field, then `apply_flags` (a main's own flags that override config fields), validates
-// everything (bounds, `extra`, again after apply_flags), and prints it if --print-config was
-// given. Throws gw::config::ConfigError (file:line:col messages) or UsageError.
+// --security-dir to its "dds" field, then `apply_flags` (a main's own flags that override config
+// fields), validates everything (bounds, `extra`, again after apply_flags), and prints it if
+// --print-config was given. Throws gw::config::ConfigError (file:line:col messages) or
+// UsageError.
 ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role,
                                google::protobuf::Message* config,
                                const gw::config::ExtraChecks& extra = {},

@@ -60,10 +60,7 @@ size_t Column(const std::vector<std::string>& header, const std::string& name) {
   return 0;
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using t::ReadFile;
 
 TEST(TestbenchProcess, TheScriptRunsEpisodesOnTheTwinAndLeavesAReportAndVideos) {
   const std::string dir = t::MakeTempDir("testbench_up");
@@ -75,7 +72,7 @@ TEST(TestbenchProcess, TheScriptRunsEpisodesOnTheTwinAndLeavesAReportAndVideos) 
   gw::actor::WriteTargetsCsv(gw::actor::DrawEvaluationTargets(vessel, 1, 5), vessel,
                              dir + "/targets.csv");
   const std::string run = dir + "/run";
-  const std::string script = std::string(std::getenv("GWNAV_SOURCE_DIR")) + "/deploy/testbench.sh";
+  const std::string script = t::SourceDir() + "/deploy/testbench.sh";
   t::ChildProcess up({"/bin/bash", script, "up", "--twin", "ideal", "--policy", policy, "--targets",
                       dir + "/targets.csv", "--actor-config", dir + "/actor.pbtxt", "--domain",
                       std::to_string(t::TestDomain()), "--run-dir", run},
@@ -157,7 +154,7 @@ TEST(TestbenchProcess, AGroupSignalStopsTheBenchInOrderAndKeepsTheReport) {
   const std::string dir = t::MakeTempDir("testbench_group");
   const std::string policy = WritePushPolicy(dir);
   const std::string run = dir + "/run";
-  const std::string script = std::string(std::getenv("GWNAV_SOURCE_DIR")) + "/deploy/testbench.sh";
+  const std::string script = t::SourceDir() + "/deploy/testbench.sh";
   // setsid: the script leads a process group of its own, which the test then signals.
   t::ChildProcess up({"/usr/bin/setsid", "/bin/bash", script, "up", "--twin", "ideal", "--policy",
                       policy, "--targets-per-branch", "5", "--videos", "none", "--domain",

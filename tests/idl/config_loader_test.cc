@@ -23,12 +23,7 @@ namespace {
 using gw::config::ConfigError;
 using gw::config::LearnerConfig;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using gw::testing::ReadFile;
 
 std::string DefaultText(const std::string& role) {
   return ReadFile(gw::deploy::DefaultConfigPath(role));

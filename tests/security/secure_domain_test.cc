@@ -17,16 +17,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <random>
 #include <thread>
 
 #include "idl/dds/participant.h"
 #include "idl/dds/participant_security.h"
+#include "tests/security/pki_script.h"
 #include "tests/support/child_process.h"
 #include "tests/support/test_participant.h"
 #include "tests/support/wire_samples.h"
@@ -40,38 +39,23 @@ namespace rl = gw::rl::v2;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-// The repository (ctest sets GWNAV_SOURCE_DIR for every test).
-std::string SourceDir() {
-  const char* dir = std::getenv("GWNAV_SOURCE_DIR");
-  return dir ? dir : ".";
-}
-
-// Runs deploy/pki.sh with `args`; its exit code (output in `log`).
-int Pki(const std::string& args, const std::string& log) {
-  const std::string command = SourceDir() + "/deploy/pki.sh " + args + " >" + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using t::ReadFile;
+using t::RunPki;
 
 class SecureDomain : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(t::MakeTempDir("secure_domain"));
     const std::string& d = *dir_;
-    ASSERT_EQ(Pki("create --out " + d + "/pki", d + "/pki.log"), 0) << ReadAll(d + "/pki.log");
+    ASSERT_EQ(RunPki("create --out " + d + "/pki", d + "/pki.log"), 0) << ReadFile(d + "/pki.log");
     // Another lab's complete PKI, and certificates of our CA whose validity has ended.
-    ASSERT_EQ(Pki("create --out " + d + "/foreign", d + "/foreign.log"), 0)
-        << ReadAll(d + "/foreign.log");
-    ASSERT_EQ(Pki("create --out " + d + "/expired --ca-dir " + d +
-                      "/pki-ca --not-before 2020-01-01 --not-after 2020-06-01",
-                  d + "/expired.log"),
+    ASSERT_EQ(RunPki("create --out " + d + "/foreign", d + "/foreign.log"), 0)
+        << ReadFile(d + "/foreign.log");
+    ASSERT_EQ(RunPki("create --out " + d + "/expired --ca-dir " + d +
+                         "/pki-ca --not-before 2020-01-01 --not-after 2020-06-01",
+                     d + "/expired.log"),
               0)
-        << ReadAll(d + "/expired.log");
+        << ReadFile(d + "/expired.log");
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -134,10 +118,10 @@ TEST_F(SecureDomain, PkiFolderHoldsEveryRoleAndNoCaKey) {
     EXPECT_FALSE(entry.path().extension() == ".key") << entry.path() << ": a CA key in the folder";
   }
   EXPECT_TRUE(fs::is_regular_file(*dir_ + "/pki-ca/identity_ca.key"));
-  EXPECT_EQ(Pki("check " + pki, *dir_ + "/check.log"), 0) << ReadAll(*dir_ + "/check.log");
-  EXPECT_EQ(Pki("check " + *dir_ + "/expired", *dir_ + "/check_expired.log"), 1);
-  EXPECT_NE(ReadAll(*dir_ + "/check_expired.log").find("BAD     testbench"), std::string::npos)
-      << ReadAll(*dir_ + "/check_expired.log");
+  EXPECT_EQ(RunPki("check " + pki, *dir_ + "/check.log"), 0) << ReadFile(*dir_ + "/check.log");
+  EXPECT_EQ(RunPki("check " + *dir_ + "/expired", *dir_ + "/check_expired.log"), 1);
+  EXPECT_NE(ReadFile(*dir_ + "/check_expired.log").find("BAD     testbench"), std::string::npos)
+      << ReadFile(*dir_ + "/check_expired.log");
   EXPECT_THROW(gw::dds::SecurityFilesFor(pki, "intruder"), gw::dds::DdsError);
 }
 
@@ -363,7 +347,7 @@ TEST_F(SecureDomain, CapturedPacketsCarryNoPlaintextOfACommand) {
     EXPECT_TRUE(dump.WaitExit(10s).has_value());
     process.Signal(SIGTERM);
     EXPECT_EQ(process.WaitExit(20s), 0) << process.Output();
-    return ReadAll(pcap);
+    return ReadFile(pcap);
   };
   uint64_t secure_executed = 0, plain_executed = 0;
   const std::string secure = capture("secure", Secure("testbench"), &secure_executed);

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -17,6 +16,7 @@
 #include "actor_worker/testbench/bench_targets.h"
 #include "idl/dds/participant.h"
 #include "sim_core/anatomy/vessel_file.h"
+#include "tests/security/pki_script.h"
 #include "tests/support/child_process.h"
 #include "tests/support/edited_config.h"
 #include "tests/support/push_policy.h"
@@ -30,22 +30,14 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-std::string SourceDir() {
-  const char* dir = std::getenv("GWNAV_SOURCE_DIR");
-  return dir ? dir : ".";
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using t::ReadFile;
+using t::SourceDir;
 
 class SecureProcesses : public ::testing::Test {
  protected:
   SecureProcesses() : dir_(t::MakeTempDir("secure_processes")), pki_(dir_ + "/pki") {
-    const std::string command =
-        SourceDir() + "/deploy/pki.sh create --out " + pki_ + " >" + dir_ + "/pki.log 2>&1";
-    EXPECT_EQ(std::system(command.c_str()), 0) << ReadFile(dir_ + "/pki.log");
+    EXPECT_EQ(t::RunPki("create --out " + pki_, dir_ + "/pki.log"), 0)
+        << ReadFile(dir_ + "/pki.log");
   }
   std::vector<std::string> SecureFlags() const {
     return {"--domain", std::to_string(t::TestDomain()), "--transport", "secure", "--security-dir",

@@ -74,12 +74,7 @@ bool ChildProcess::WaitForOutput(std::string_view needle, std::chrono::milliseco
   return false;
 }
 
-std::string ChildProcess::Output() const {
-  std::ifstream file(output_path_);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+std::string ChildProcess::Output() const { return ReadFile(output_path_); }
 
 std::string ExecutableDir() {
   return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
@@ -89,6 +84,19 @@ int TestDomain() {
   const char* domain = std::getenv("GWNAV_TEST_DOMAIN");
   if (!domain) throw std::runtime_error("GWNAV_TEST_DOMAIN is not set: run the tests via ctest");
   return std::atoi(domain);
+}
+
+std::string SourceDir() {
+  const char* dir = std::getenv("GWNAV_SOURCE_DIR");
+  if (!dir) throw std::runtime_error("GWNAV_SOURCE_DIR is not set: run the tests via ctest");
+  return dir;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
 }
 
 namespace {

@@ -43,6 +43,13 @@ inline std::string Executable(const std::string& name) { return ExecutableDir() 
 // The DDS domain CTest gave this test (GWNAV_TEST_DOMAIN), unique per test executable.
 int TestDomain();
 
+// The repository's root (GWNAV_SOURCE_DIR, which CTest sets for every test): scripts such as
+// deploy/pki.sh and deploy/testbench.sh, default configs.
+std::string SourceDir();
+
+// A file's whole content, bytes as they are; "" if it cannot be read.
+std::string ReadFile(const std::string& path);
+
 // A fresh, empty temporary folder for this test's files, under the system temp folder
 // ($TMPDIR). It and everything in it are removed when the test process exits normally, however
 // the test ended (an ASSERT that returned early included); deploy/test.sh fails the run if a
