@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "actor_worker/task/evaluation_report.h"
 #include "actor_worker/testbench/bench_targets.h"
@@ -104,11 +105,27 @@ TEST_F(SecureProcesses, TestbenchScriptRunsTheTwinLoopToItsReport) {
   ASSERT_TRUE(rc.has_value()) << up.Output();
   ASSERT_EQ(*rc, 0) << up.Output() << ReadFile(run + "/logs/testbench.log");
   EXPECT_NE(up.Output().find("(secure)"), std::string::npos) << up.Output();
-  // Three episodes judged, each with its steps: commands, tracking and state all flowed.
-  std::ifstream episodes(run + "/eval/episodes.csv");
-  int rows = 0;
-  for (std::string line; std::getline(episodes, line);) ++rows;
-  EXPECT_EQ(rows, 4);
+  // Three episodes judged, one per target: commands, tracking and state all flowed. An attempt
+  // the bench ended (a tracking loss on a loaded machine) is a row of its own, "bench_error",
+  // and the testbench tries that target again; it judged a fresh-clone run's 3 targets in 4 rows.
+  const std::string episodes = ReadFile(run + "/eval/episodes.csv");
+  std::istringstream lines(episodes);
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line)) << "no episodes.csv";
+  ASSERT_EQ(line.rfind("episode,main_branch,target_branch,target_x_mm,target_y_mm,target_z_mm,"
+                       "outcome,",
+                       0),
+            0u)
+      << line;
+  int judged = 0, ended_by_bench = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream fields(line);
+    std::string outcome;
+    for (int column = 0; column <= 6; ++column) std::getline(fields, outcome, ',');
+    (outcome == "bench_error" ? ended_by_bench : judged) += 1;
+  }
+  EXPECT_EQ(judged, 3) << episodes;
+  EXPECT_LE(ended_by_bench, 6) << episodes;  // at most 2 retries per target (3 attempts)
   for (const char* log : {"twin", "tracker", "manipulator", "testbench"}) {
     EXPECT_EQ(ReadFile(run + "/logs/" + log + ".log").find("SECURITY"), std::string::npos)
         << log << ": " << ReadFile(run + "/logs/" + log + ".log");
