@@ -6,7 +6,8 @@
 # Test binaries land in build/bin like every executable.
 set(GWNAV_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 
-add_library(gwnav_test_support STATIC support/child_process.cc support/wire_samples.cc)
+add_library(gwnav_test_support STATIC support/child_process.cc support/small_disk.cc
+            support/wire_samples.cc)
 target_include_directories(gwnav_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gwnav_test_support PUBLIC idl runtime)
 target_compile_options(gwnav_test_support PRIVATE ${GWNAV_WARNINGS})

@@ -347,6 +347,28 @@ std::vector<std::filesystem::path> ListCheckpoints(const std::filesystem::path& 
   return out;
 }
 
+NewestCheckpoint ReadNewestGoodCheckpoint(const std::filesystem::path& run_dir) {
+  const std::vector<std::filesystem::path> all = ListCheckpoints(run_dir);
+  if (all.empty()) throw CheckpointError(run_dir.string() + " holds no checkpoint");
+  std::vector<std::string> refusals;
+  for (const std::filesystem::path& file : all) {
+    try {
+      return {file, ReadCheckpointFile(file), refusals};
+    } catch (const CheckpointError& e) {
+      std::filesystem::path refused = file;
+      refused += ".refused";
+      std::error_code ec;
+      std::filesystem::rename(file, refused, ec);
+      refusals.push_back(std::string(e.what()) +
+                         (ec ? " (could not rename it: " + ec.message() + ")"
+                             : " (renamed to " + refused.filename().string() + ")"));
+    }
+  }
+  std::string all_refusals;
+  for (const std::string& r : refusals) all_refusals += (all_refusals.empty() ? "" : "; ") + r;
+  throw CheckpointError("no checkpoint of " + run_dir.string() + " reads back: " + all_refusals);
+}
+
 void PruneCheckpoints(const std::filesystem::path& run_dir, int keep_last) {
   const std::vector<std::filesystem::path> all = ListCheckpoints(run_dir);
   for (size_t i = static_cast<size_t>(std::max(keep_last, 1)); i < all.size(); ++i) {

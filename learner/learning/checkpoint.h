@@ -39,8 +39,21 @@ checkpoint::Checkpoint ReadCheckpointFile(const std::filesystem::path& path);
 
 // Checkpoints of a run directory: <run>/checkpoints/ckpt-<updates, 12 digits>.gwck.
 std::filesystem::path CheckpointPath(const std::filesystem::path& run_dir, int64_t updates);
-// Newest first; empty if there are none.
+// Newest first; empty if there are none. Refused checkpoints (*.gwck.refused) are not listed.
 std::vector<std::filesystem::path> ListCheckpoints(const std::filesystem::path& run_dir);
+
+// The newest checkpoint of a run directory that reads back whole, its file, and the newer ones
+// that were refused on the way, each with its reason.
+struct NewestCheckpoint {
+  std::filesystem::path file;
+  checkpoint::Checkpoint checkpoint;
+  std::vector<std::string> refusals;
+};
+// Tries the checkpoints newest first. One that ReadCheckpointFile refuses (truncated, bit-flipped,
+// not a checkpoint) is renamed to <name>.refused: kept for whoever wants to look at it, but no
+// longer listed, so that pruning can never keep it in place of a good one. Throws
+// CheckpointError naming every refusal if none reads back, and if there is none.
+NewestCheckpoint ReadNewestGoodCheckpoint(const std::filesystem::path& run_dir);
 // Deletes all but the newest keep_last.
 void PruneCheckpoints(const std::filesystem::path& run_dir, int keep_last);
 

@@ -1,54 +1,110 @@
 #include "learner/run/run_directory.h"
 
+#include <fcntl.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
+#include "deploy/runtime/atomic_file.h"
 #include "learner/learning/onnx_export.h"
 #include "learner/run/learning_curve.h"
 
 namespace gw::learner {
+namespace {
 
-std::string Format(const char* format, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buf, sizeof buf, format, args);
-  va_end(args);
-  return buf;
+// A process killed while it wrote a checkpoint leaves its temporary file (.ckpt-*.tmp-*); with
+// a large replay that is hundreds of MB a restart would otherwise never get back.
+void RemoveStaleTemporaryFiles(const std::filesystem::path& folder) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".ckpt-", 0) == 0 && name.find(".tmp-") != std::string::npos) {
+      spdlog::info("removing {}, left by a checkpoint write that did not finish", name);
+      std::filesystem::remove(entry.path(), ec);
+    }
+  }
 }
 
-// A CSV file opened for appending; the header is written when the file is new. Rows are
-// flushed at once, so a killed process loses at most the row it was writing.
+}  // namespace
+
+std::string Format(const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  va_list again;
+  va_copy(again, args);
+  const int length = std::vsnprintf(nullptr, 0, format, args);
+  va_end(args);
+  std::string out(length > 0 ? static_cast<size_t>(length) : 0, '\0');
+  if (length > 0) std::vsnprintf(out.data(), out.size() + 1, format, again);
+  va_end(again);
+  return out;
+}
+
+// A CSV file opened for appending; the header is written when the file is new. Each row goes
+// out in one write(2), so a killed process loses at most the row it was writing. A row the
+// disk has no room for (ENOSPC, EDQUOT, EIO) is cut off again, so the file never holds half a
+// row that the next one would run into; the failure is logged once until rows fit again.
 class RunDirectory::CsvFile {
  public:
-  CsvFile(const std::filesystem::path& path, const std::string& header) {
-    const bool fresh = !std::filesystem::exists(path) || std::filesystem::file_size(path) == 0;
-    out_.open(path, std::ios::app);
-    if (!out_) throw std::runtime_error("cannot open " + path.string() + " for writing");
-    if (fresh) out_ << header << "\n";
-    out_.flush();
+  CsvFile(const std::filesystem::path& path, const std::string& header) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw std::runtime_error("cannot open " + path.string() +
+                               " for writing: " + std::strerror(errno));
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) == 0 && st.st_size == 0) Row(header);
   }
+  ~CsvFile() { ::close(fd_); }
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+
   void Row(const std::string& row) {
-    out_ << row << "\n";
-    out_.flush();
+    const std::string line = row + "\n";
+    struct stat st {};
+    const off_t size_before = ::fstat(fd_, &st) == 0 ? st.st_size : -1;
+    ssize_t n;
+    do {
+      n = ::write(fd_, line.data(), line.size());
+    } while (n < 0 && errno == EINTR);
+    if (n == static_cast<ssize_t>(line.size())) {
+      if (failing_) spdlog::info("{}: rows are written again", path_.string());
+      failing_ = false;
+      return;
+    }
+    const int error = n < 0 ? errno : ENOSPC;  // a short write: the disk filled up
+    if (n > 0 && size_before >= 0 && ::ftruncate(fd_, size_before) != 0) {
+      spdlog::error("{}: cannot cut off a half-written row", path_.string());
+    }
+    if (!failing_) {
+      spdlog::warn("{}: a row could not be written ({}); rows are dropped until there is room",
+                   path_.string(), std::strerror(error));
+    }
+    failing_ = true;
   }
 
  private:
-  std::ofstream out_;
+  std::filesystem::path path_;
+  int fd_ = -1;
+  bool failing_ = false;
 };
 
 RunDirectory::RunDirectory(std::filesystem::path dir, bool resume,
                            const std::string& effective_config_text)
     : dir_(std::move(dir)), resume_(resume) {
   std::filesystem::create_directories(dir_ / "checkpoints");
+  RemoveStaleTemporaryFiles(dir_ / "checkpoints");
   const auto config_path = dir_ / "config.pbtxt";
   if (!resume || !std::filesystem::exists(config_path)) {
-    std::ofstream(config_path) << effective_config_text;
+    gw::deploy::WriteFileAtomically(config_path, effective_config_text);
   }
   if (resume) {
     if (ListCheckpoints(dir_).empty()) {
@@ -80,7 +136,7 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool resume,
 
 RunDirectory::~RunDirectory() {
   try {
-    FinishCheckpoint();
+    FinishCheckpoint();  // a failure has been logged by the write itself
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
   }
@@ -115,8 +171,16 @@ std::optional<checkpoint::Checkpoint> RunDirectory::ReadNewestCheckpoint() const
   if (checkpoints.empty()) {
     throw std::runtime_error("--resume: " + dir_.string() + " holds no checkpoint");
   }
-  spdlog::info("resuming from {}", checkpoints.front().string());
-  return ReadCheckpointFile(checkpoints.front());
+  NewestCheckpoint newest = ReadNewestGoodCheckpoint(dir_);
+  for (const std::string& refusal : newest.refusals) {
+    spdlog::error("checkpoint refused: {}", refusal);
+  }
+  if (!newest.refusals.empty()) {
+    spdlog::warn("resuming from an earlier checkpoint, {}: the {} newer one(s) could not be read",
+                 newest.file.filename().string(), newest.refusals.size());
+  }
+  spdlog::info("resuming from {}", newest.file.string());
+  return std::move(newest.checkpoint);
 }
 
 void RunDirectory::RecordEpisode(double wall_s, bool evaluation, int64_t index,
@@ -199,7 +263,6 @@ double SecondsSince(SteadyClock::time_point t0) {
   return std::chrono::duration<double>(SteadyClock::now() - t0).count();
 }
 
-// Serialises, writes atomically, prunes and logs; runs on either thread.
 // What a checkpoint holds, as its log line says once the file is on disk.
 struct CheckpointContents {
   int64_t replay_transitions = 0, updates = 0, policy_version = 0;
@@ -211,22 +274,43 @@ CheckpointContents ContentsOf(const Learner& learner) {
           static_cast<int64_t>(learner.counters().policy_version)};
 }
 
-// The line is written after the file is complete (renamed into place), also for a background
-// write: whoever reads the log may rely on the checkpoint it names being there.
-std::filesystem::path StoreCheckpoint(const checkpoint::Checkpoint& c,
-                                      const std::filesystem::path& run_dir,
-                                      const CheckpointContents& contents, int keep_last,
-                                      double capture_s) {
+std::string NewestGoodCheckpointName(const std::filesystem::path& run_dir) {
+  const auto all = ListCheckpoints(run_dir);
+  return all.empty() ? std::string("none yet") : all.front().filename().string();
+}
+
+// Serialises, writes atomically, prunes and logs; runs on either thread. A write that fails
+// (a full disk, an I/O error) leaves no partial file and prunes nothing, so every checkpoint
+// written before it is still there; it is logged as a warning and returned as an error.
+// The success line is written after the file is complete (renamed into place), also for a
+// background write: whoever reads the log may rely on the checkpoint it names being there.
+CheckpointWrite StoreCheckpoint(const checkpoint::Checkpoint& c,
+                                const std::filesystem::path& run_dir,
+                                const CheckpointContents& contents, int keep_last,
+                                double capture_s) {
   const auto t0 = SteadyClock::now();
-  const auto path = CheckpointPath(run_dir, contents.updates);
-  WriteCheckpointFile(c, path);
-  PruneCheckpoints(run_dir, keep_last);
+  CheckpointWrite result{CheckpointPath(run_dir, contents.updates), ""};
+  try {
+    WriteCheckpointFile(c, result.file);
+  } catch (const std::exception& e) {
+    result.error = e.what();
+    spdlog::warn("checkpoint {} not written: {}; the newest good checkpoint is {}",
+                 result.file.filename().string(), result.error, NewestGoodCheckpointName(run_dir));
+    return result;
+  }
+  try {
+    PruneCheckpoints(run_dir, keep_last);
+  } catch (const std::exception& e) {
+    spdlog::warn("older checkpoints not pruned: {}", e.what());
+  }
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(result.file, ec);
   spdlog::info(
       "checkpoint {} holds replay {} transitions, {} updates, policy version {} ({:.1f} MB; "
       "captured in {:.2f} s, written in {:.2f} s)",
-      path.filename().string(), contents.replay_transitions, contents.updates,
-      contents.policy_version, std::filesystem::file_size(path) / 1e6, capture_s, SecondsSince(t0));
-  return path;
+      result.file.filename().string(), contents.replay_transitions, contents.updates,
+      contents.policy_version, ec ? 0.0 : bytes / 1e6, capture_s, SecondsSince(t0));
+  return result;
 }
 
 }  // namespace
@@ -238,7 +322,14 @@ std::filesystem::path RunDirectory::WriteCheckpoint(Learner& learner,
   FinishCheckpointLocked();
   const auto t0 = SteadyClock::now();
   const auto c = CaptureCheckpoint(learner, progress, include_replay);
-  return StoreCheckpoint(c, dir_, ContentsOf(learner), keep_last, SecondsSince(t0));
+  const CheckpointWrite w =
+      StoreCheckpoint(c, dir_, ContentsOf(learner), keep_last, SecondsSince(t0));
+  if (!w.ok()) {
+    ++failed_checkpoints_;
+    throw CheckpointError("checkpoint " + w.file.string() + " not written: " + w.error +
+                          "; the newest good checkpoint is " + NewestGoodCheckpointName(dir_));
+  }
+  return w.file;
 }
 
 void RunDirectory::BeginCheckpoint(Learner& learner, const checkpoint::Progress& progress,
@@ -255,14 +346,16 @@ void RunDirectory::BeginCheckpoint(Learner& learner, const checkpoint::Progress&
       });
 }
 
-std::filesystem::path RunDirectory::FinishCheckpoint() {
+std::optional<CheckpointWrite> RunDirectory::FinishCheckpoint() {
   std::lock_guard lock(checkpoint_mutex_);
   return FinishCheckpointLocked();
 }
 
-std::filesystem::path RunDirectory::FinishCheckpointLocked() {
-  if (!pending_checkpoint_.valid()) return {};
-  return pending_checkpoint_.get();  // rethrows the write's error
+std::optional<CheckpointWrite> RunDirectory::FinishCheckpointLocked() {
+  if (!pending_checkpoint_.valid()) return std::nullopt;
+  CheckpointWrite w = pending_checkpoint_.get();
+  if (!w.ok()) ++failed_checkpoints_;
+  return w;
 }
 
 void RunDirectory::ExportPolicy(const PolicySnapshot& policy) const {

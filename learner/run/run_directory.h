@@ -16,6 +16,7 @@
 // Thread-safety: every method may be called from any thread (one internal mutex).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +47,13 @@ struct MetricsRow {
   std::string extra;  // appended to the progress line (e.g. "live actors 15")
 };
 
+// What became of one checkpoint write.
+struct CheckpointWrite {
+  std::filesystem::path file;  // the checkpoint (where it would have been, if it failed)
+  std::string error;           // why it is not on disk; empty if it is, whole
+  bool ok() const { return error.empty(); }
+};
+
 class RunDirectory {
  public:
   // Creates the folder and checkpoints/, writes config.pbtxt (unless resuming a run that has
@@ -54,8 +62,9 @@ class RunDirectory {
   ~RunDirectory();
 
   const std::filesystem::path& path() const { return dir_; }
-  // The newest checkpoint of a resumed run (throws std::runtime_error if it has none and
-  // CheckpointError if it is unreadable); nullopt for a new run.
+  // The newest checkpoint of a resumed run that reads back whole: newer ones that are refused
+  // (truncated, bit-flipped) are logged, renamed to *.refused and passed over. Throws
+  // CheckpointError if the run has none that reads back; nullopt for a new run.
   std::optional<checkpoint::Checkpoint> ReadNewestCheckpoint() const;
 
   void RecordEpisode(double wall_s, bool evaluation, int64_t index, EpisodeOutcome outcome,
@@ -68,30 +77,37 @@ class RunDirectory {
   void RedrawCurve() const;
 
   // Captures, writes atomically and prunes; returns the file. Waits for a background write
-  // first (so checkpoints land in order and the newest one is this).
+  // first (so checkpoints land in order and the newest one is this). Throws CheckpointError,
+  // naming the newest good checkpoint, if the file cannot be written (a full disk): the run's
+  // earlier checkpoints are untouched.
   std::filesystem::path WriteCheckpoint(Learner& learner, const checkpoint::Progress& progress,
                                         bool include_replay, int keep_last);
   // The same, but only the capture (a consistent copy of the learner) runs on the caller's
   // thread; serialising, the fsync'ed write and pruning run on a background thread, so a
   // 200 MB replay does not stall training for seconds. At most one write is in flight: a new
-  // one waits for the last. An error of a background write is rethrown by the next call of
-  // BeginCheckpoint, FinishCheckpoint or WriteCheckpoint.
+  // one waits for the last. A background write that fails (a full disk) is a warning in the
+  // log, not an error: training goes on, the earlier checkpoints are untouched, and the next
+  // periodic checkpoint tries again.
   void BeginCheckpoint(Learner& learner, const checkpoint::Progress& progress, bool include_replay,
                        int keep_last);
-  // Waits for the background write, if any; returns its file (empty if there was none).
-  std::filesystem::path FinishCheckpoint();
+  // Waits for the background write, if any, and says what became of it; nullopt if there was
+  // none.
+  std::optional<CheckpointWrite> FinishCheckpoint();
+  // Checkpoint writes that failed since the folder was opened.
+  int64_t failed_checkpoints() const { return failed_checkpoints_.load(); }
   void ExportPolicy(const PolicySnapshot& policy) const;
 
  private:
   class CsvFile;
-  std::filesystem::path FinishCheckpointLocked();
+  std::optional<CheckpointWrite> FinishCheckpointLocked();
   std::filesystem::path dir_;
   mutable std::mutex mutex_;
   std::unique_ptr<CsvFile> episodes_csv_, evaluations_csv_, metrics_csv_;
   std::vector<std::pair<double, double>> eval_curve_, train_curve_;  // (env steps, success)
   bool resume_ = false;
   std::mutex checkpoint_mutex_;                            // guards pending_checkpoint_
-  std::future<std::filesystem::path> pending_checkpoint_;  // the background write
+  std::future<CheckpointWrite> pending_checkpoint_;        // the background write
+  std::atomic<int64_t> failed_checkpoints_{0};
 };
 
 // (training env steps, wall_s, success rate) of every round in a run dir's evaluations.csv.

@@ -1,7 +1,7 @@
 // gw-train-local and gw-eval as a user runs them, on the liver model with short episodes:
 // train, Ctrl-C (a final checkpoint, exit 0), --resume (continues from that checkpoint, the CSV
 // files grow, evaluation rounds continue), then gw-eval on the run (its per-episode rows add up
-// to its table); bad input meets clear errors.
+// to its table); a run dir on a disk that fills up; bad input meets clear errors.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -9,12 +9,14 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
 #include "idl/config/learner.pb.h"
 #include "learner/learning/checkpoint.h"
 #include "tests/support/child_process.h"
+#include "tests/support/small_disk.h"
 
 namespace {
 
@@ -156,6 +158,96 @@ TEST_F(TrainLocalCli, InterruptResumeAndEvaluate) {
   EXPECT_EQ(Lines(fs::path(run) / "eval" / "episodes.csv"), 1 + 3 * 2);    // header, 2 per vein
   EXPECT_TRUE(fs::exists(fs::path(run) / "eval" / "trajectories.png"));
   ExpectEpisodesAgreeWithTable(fs::path(run) / "eval");
+}
+
+int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+// Polls until `needle` occurs at least `times` times in the process's output.
+bool WaitForCount(const t::ChildProcess& p, const std::string& needle, int times,
+                  std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (Count(p.Output(), needle) >= times) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  return false;
+}
+
+// The updates count in every "checkpoint ckpt-<updates>.gwck not written" line.
+std::vector<int64_t> FailedCheckpointUpdates(const std::string& output) {
+  std::vector<int64_t> updates;
+  const std::string marker = "checkpoint ckpt-";
+  for (size_t at = output.find(marker); at != std::string::npos; at = output.find(marker, at + 1)) {
+    const size_t end = output.find('\n', at);
+    if (output.substr(at, end - at).find("not written") == std::string::npos) continue;
+    updates.push_back(std::stoll(output.substr(at + marker.size(), 12)));
+  }
+  return updates;
+}
+
+// The run directory on a small disk that fills up while training goes on: periodic checkpoints
+// fail with a warning, training does not stop, the last good checkpoint stays whole, and with
+// room again checkpoints are written again. Then the newest checkpoint is damaged and the
+// resumed run starts from the one before it.
+TEST_F(TrainLocalCli, AFullDiskWarnsAndTrainingGoesOnThenADamagedNewestIsPassedOver) {
+  std::string why;
+  if (!t::SmallDisk::Available(&why)) GTEST_SKIP() << why;
+  const std::string run = dir_ + "/run";
+  fs::create_directories(run);
+  const t::SmallDisk disk(run, 64 << 20);
+  {
+    t::ChildProcess p(Train({"--run-dir", run}), dir_ + "/full.log");
+    ASSERT_TRUE(WaitForCount(p, " holds replay ", 1, 240s)) << p.Output();
+    const std::string filler = disk.FillUp();
+    ASSERT_TRUE(WaitForCount(p, " not written: ", 2, 60s)) << p.Output();
+    const std::vector<int64_t> failed = FailedCheckpointUpdates(p.Output());
+    ASSERT_GE(failed.size(), 2u);
+    EXPECT_GT(failed[1], failed[0]) << "no learner updates between two failed checkpoints";
+    EXPECT_NE(p.Output().find("No space left on device"), std::string::npos) << p.Output();
+    EXPECT_FALSE(p.WaitExit(0ms).has_value()) << p.Output();  // still training
+    // The last good checkpoint is whole, nothing half-written beside it.
+    const auto good = gw::learner::ListCheckpoints(run);
+    ASSERT_FALSE(good.empty());
+    EXPECT_NO_THROW(gw::learner::ReadCheckpointFile(good.front()));
+    for (const auto& e : fs::directory_iterator(fs::path(run) / "checkpoints")) {
+      EXPECT_EQ(e.path().filename().string().rfind(".ckpt-", 0), std::string::npos)
+          << e.path() << " left by a failed write";
+    }
+    fs::remove(filler);
+    const int written = Count(p.Output(), " holds replay ");
+    ASSERT_TRUE(WaitForCount(p, " holds replay ", written + 1, 60s)) << p.Output();
+    p.Signal(SIGINT);
+    ASSERT_EQ(p.WaitExit(60s), 0) << p.Output();
+  }
+  const auto checkpoints = gw::learner::ListCheckpoints(run);
+  ASSERT_GE(checkpoints.size(), 2u);
+  const auto previous = gw::learner::ReadCheckpointFile(checkpoints[1]);
+  EXPECT_GT(gw::learner::ReadCheckpointFile(checkpoints[0]).updates(), previous.updates());
+
+  // Half of the newest checkpoint is lost (a disk that failed under it).
+  fs::resize_file(checkpoints[0], fs::file_size(checkpoints[0]) / 2);
+  {
+    const std::string more = std::to_string(previous.progress().training_env_steps() + 100);
+    t::ChildProcess p(Train({"--resume", run, "--max-env-steps", more}), dir_ + "/resume.log");
+    ASSERT_EQ(p.WaitExit(240s), 0) << p.Output();
+    EXPECT_NE(p.Output().find("checkpoint refused: " + checkpoints[0].string() + ": truncated"),
+              std::string::npos)
+        << p.Output();
+    EXPECT_NE(p.Output().find("resuming from " + checkpoints[1].string()), std::string::npos)
+        << p.Output();
+    EXPECT_NE(p.Output().find("resumed at " + std::to_string(previous.updates()) + " updates"),
+              std::string::npos)
+        << p.Output();
+    EXPECT_NE(p.Output().find("replay " + std::to_string(previous.replay().live_transitions()) +
+                              " transitions"),
+              std::string::npos)
+        << p.Output();
+  }
+  EXPECT_TRUE(fs::exists(checkpoints[0].string() + ".refused"));
 }
 
 TEST_F(TrainLocalCli, BadInputMeetsClearErrors) {

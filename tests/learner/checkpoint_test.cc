@@ -1,6 +1,8 @@
 // Checkpoints: a round trip restores every piece of learner state; a run restored from a
 // checkpoint and fed the same episodes makes bit-identical updates to one that never stopped;
-// truncated, corrupt, foreign and mismatched files are refused with errors that say why.
+// truncated, corrupt, foreign and mismatched files are refused with errors that say why; a
+// resumed run passes over a damaged newest checkpoint to the previous one; a full disk during
+// a checkpoint leaves the last good one intact and training going on.
 #include "learner/learning/checkpoint.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@
 #include "learner/run/run_directory.h"
 #include "tests/learner/learner_test_config.h"
 #include "tests/support/child_process.h"
+#include "tests/support/small_disk.h"
 
 namespace gw::learner {
 namespace {
@@ -222,17 +225,18 @@ TEST(CheckpointFiles, ABackgroundCheckpointHoldsTheStateAtItsCaptureWhileTrainin
   const std::string captured = CaptureCheckpoint(*learner, {}, true).SerializeAsString();
   run.BeginCheckpoint(*learner, {}, true, 3);
   Feed(learner.get(), &rng, 4, 10);  // training goes on during the write
-  const std::filesystem::path path = run.FinishCheckpoint();
-  EXPECT_EQ(path, CheckpointPath(dir, captured_updates));
-  EXPECT_EQ(ReadCheckpointFile(path).SerializeAsString(), captured);
-  EXPECT_EQ(run.FinishCheckpoint(), std::filesystem::path());  // nothing in flight any more
+  const std::optional<CheckpointWrite> written = run.FinishCheckpoint();
+  ASSERT_TRUE(written.has_value() && written->ok());
+  EXPECT_EQ(written->file, CheckpointPath(dir, captured_updates));
+  EXPECT_EQ(ReadCheckpointFile(written->file).SerializeAsString(), captured);
+  EXPECT_FALSE(run.FinishCheckpoint().has_value());  // nothing in flight any more
   // The next one, written in the foreground, is the newest.
   const std::filesystem::path next = run.WriteCheckpoint(*learner, {}, true, 3);
   EXPECT_EQ(ListCheckpoints(dir).front(), next);
   EXPECT_EQ(next, CheckpointPath(dir, learner->counters().updates));
 }
 
-TEST(CheckpointFiles, AFailedBackgroundWriteIsReportedByTheNextCall) {
+TEST(CheckpointFiles, AFailedBackgroundWriteIsReportedAndTrainingGoesOn) {
   const std::filesystem::path dir(gw::testing::MakeTempDir("checkpoint_background_error"));
   RunDirectory run(dir, false, "# test\n");
   std::mt19937_64 rng(4);
@@ -241,7 +245,155 @@ TEST(CheckpointFiles, AFailedBackgroundWriteIsReportedByTheNextCall) {
   std::filesystem::remove_all(dir / "checkpoints");
   std::ofstream(dir / "checkpoints") << "a file where the folder should be";
   run.BeginCheckpoint(*learner, {}, false, 3);
-  EXPECT_THROW(run.FinishCheckpoint(), std::exception);
+  const std::optional<CheckpointWrite> failed = run.FinishCheckpoint();
+  ASSERT_TRUE(failed.has_value());
+  EXPECT_FALSE(failed->ok());
+  EXPECT_EQ(run.failed_checkpoints(), 1);
+  // The next one is tried again; a foreground (final) one that fails throws.
+  EXPECT_THROW(run.WriteCheckpoint(*learner, {}, false, 3), CheckpointError);
+  EXPECT_EQ(run.failed_checkpoints(), 2);
+}
+
+// Three checkpoints of one run, and the learner state each one holds (serialised), oldest first.
+class NewestCheckpointDamaged : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(gw::testing::MakeTempDir("checkpoint_damaged"));
+    RunDirectory run(dir_, false, "# test\n");
+    std::mt19937_64 rng(5);
+    learner_ = MakeLearner();
+    for (int i = 0; i < 3; ++i) {
+      Feed(learner_.get(), &rng, 6, 5);
+      files_.push_back(run.WriteCheckpoint(*learner_, {}, true, 5));
+      held_.push_back(ReadCheckpointFile(files_.back()).SerializeAsString());
+    }
+  }
+  void Damage(const std::filesystem::path& file, bool truncate) {
+    std::string bytes = gw::testing::ReadFile(file.string());
+    if (truncate) {
+      bytes.resize(bytes.size() - 17);
+    } else {
+      bytes[bytes.size() - 40] ^= 0x08;  // one bit of the payload
+    }
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  }
+  std::filesystem::path dir_;
+  std::unique_ptr<Learner> learner_;
+  std::vector<std::filesystem::path> files_;
+  std::vector<std::string> held_;
+};
+
+TEST_F(NewestCheckpointDamaged, ATruncatedNewestIsRefusedAndThePreviousOneIsUsed) {
+  Damage(files_[2], /*truncate=*/true);
+  RunDirectory resumed(dir_, true, "# test\n");
+  const auto c = resumed.ReadNewestCheckpoint();
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->SerializeAsString(), held_[1]);
+  // The refused file is kept beside the others for a look, and is no longer a checkpoint.
+  EXPECT_TRUE(std::filesystem::exists(files_[2].string() + ".refused"));
+  EXPECT_EQ(ListCheckpoints(dir_), (std::vector<std::filesystem::path>{files_[1], files_[0]}));
+}
+
+TEST_F(NewestCheckpointDamaged, ABitFlippedNewestIsRefusedAndThePreviousOneIsUsed) {
+  Damage(files_[2], /*truncate=*/false);
+  const NewestCheckpoint newest = ReadNewestGoodCheckpoint(dir_);
+  EXPECT_EQ(newest.file, files_[1]);
+  EXPECT_EQ(newest.checkpoint.SerializeAsString(), held_[1]);
+  ASSERT_EQ(newest.refusals.size(), 1u);
+  EXPECT_NE(newest.refusals[0].find("CRC"), std::string::npos) << newest.refusals[0];
+  EXPECT_NE(newest.refusals[0].find(files_[2].filename().string()), std::string::npos);
+}
+
+// Resumed from the previous checkpoint, the run's next checkpoint has fewer updates than the
+// refused one had: it must be the newest, and pruning must keep it.
+TEST_F(NewestCheckpointDamaged, TheRunResumedFromThePreviousOneKeepsItsNewCheckpoints) {
+  Damage(files_[2], /*truncate=*/true);
+  RunDirectory resumed(dir_, true, "# test\n");
+  auto learner = MakeLearner();
+  RestoreCheckpoint(*resumed.ReadNewestCheckpoint(), learner.get());
+  std::mt19937_64 rng(6);
+  Feed(learner.get(), &rng, 1, 1);
+  const std::filesystem::path next = resumed.WriteCheckpoint(*learner, {}, true, 1);
+  EXPECT_EQ(ListCheckpoints(dir_), std::vector<std::filesystem::path>{next});
+}
+
+TEST_F(NewestCheckpointDamaged, WhenNoneReadsBackTheErrorNamesEachRefusal) {
+  for (const auto& f : files_) Damage(f, /*truncate=*/true);
+  try {
+    ReadNewestGoodCheckpoint(dir_);
+    FAIL() << "a run with only damaged checkpoints was resumed";
+  } catch (const CheckpointError& e) {
+    for (const auto& f : files_) {
+      EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ReadNewestGoodCheckpoint(dir_), CheckpointError);  // none left: "holds no"
+}
+
+// A full disk: a tmpfs of 1 MiB in the test's own mount namespace, filled up by a filler file.
+class FullDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string why;
+    if (!gw::testing::SmallDisk::Available(&why)) GTEST_SKIP() << why;
+    dir_ = std::filesystem::path(gw::testing::MakeTempDir("checkpoint_full_disk")) / "run";
+    std::filesystem::create_directories(dir_);
+    disk_ = std::make_unique<gw::testing::SmallDisk>(dir_.string(), 1 << 20);
+  }
+  void TearDown() override { disk_.reset(); }
+  std::filesystem::path dir_;
+  std::unique_ptr<gw::testing::SmallDisk> disk_;
+};
+
+TEST_F(FullDisk, ACheckpointThatDoesNotFitLeavesTheLastGoodOneAndTrainingGoesOn) {
+  RunDirectory run(dir_, false, "# test\n");
+  std::mt19937_64 rng(7);
+  auto learner = MakeLearner();
+  Feed(learner.get(), &rng, 6, 5);
+  const std::filesystem::path good = run.WriteCheckpoint(*learner, {}, true, 3);
+  const std::string good_bytes = gw::testing::ReadFile(good.string());
+  run.RecordEpisode(1.0, false, 1, EpisodeOutcome::kSuccess, 10, "a", 1, 0);
+  const std::string episodes_before = gw::testing::ReadFile((dir_ / "episodes.csv").string());
+
+  const std::string filler = disk_->FillUp();
+  ASSERT_EQ(disk_->free_bytes(), 0);
+  Feed(learner.get(), &rng, 4, 5);  // training goes on
+  run.BeginCheckpoint(*learner, {}, true, 3);
+  const std::optional<CheckpointWrite> full = run.FinishCheckpoint();
+  ASSERT_TRUE(full.has_value());
+  EXPECT_FALSE(full->ok());
+  EXPECT_NE(full->error.find("No space left on device"), std::string::npos) << full->error;
+  try {
+    run.WriteCheckpoint(*learner, {}, true, 3);  // the final one: an error naming the good one
+    FAIL() << "a checkpoint was written to a full disk";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find(good.filename().string()), std::string::npos) << e.what();
+  }
+  // A row that does not fit is dropped whole: no half row for the next one to run into. (The
+  // file's last page has room for short rows; this one is longer than a page.)
+  run.RecordEpisode(2.0, false, 2, EpisodeOutcome::kTimeout, 10, std::string(5000, 'x'), 1, 0);
+  EXPECT_EQ(gw::testing::ReadFile((dir_ / "episodes.csv").string()), episodes_before);
+  // The last good checkpoint is intact and nothing half-written lies beside it.
+  EXPECT_EQ(ListCheckpoints(dir_), std::vector<std::filesystem::path>{good});
+  EXPECT_EQ(gw::testing::ReadFile(good.string()), good_bytes);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir_ / "checkpoints")) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+
+  // With room again, checkpoints and rows are written again.
+  std::filesystem::remove(filler);
+  Feed(learner.get(), &rng, 1, 1);
+  run.BeginCheckpoint(*learner, {}, true, 3);
+  const std::optional<CheckpointWrite> again = run.FinishCheckpoint();
+  ASSERT_TRUE(again.has_value());
+  EXPECT_TRUE(again->ok()) << again->error;
+  EXPECT_EQ(ListCheckpoints(dir_).front(), again->file);
+  run.RecordEpisode(3.0, false, 3, EpisodeOutcome::kSuccess, 10, "a", 1, 0);
+  EXPECT_EQ(gw::testing::ReadFile((dir_ / "episodes.csv").string()),
+            episodes_before + "3.0,training,3,success,10,a,1,0\n");
 }
 
 }  // namespace
