@@ -88,7 +88,14 @@ class ActorNode {
 
   std::unique_ptr<gw::learner::Policy> policy_;  // main thread
   std::deque<gw::learner::Episode> buffered_;
-  uint64_t next_chunk_seq_ = 0, next_episode_id_ = 0;
+  uint64_t next_chunk_seq_ = 0;
+  // Episode ids count up from the actor's start time in microseconds, so that (actor id,
+  // episode id) names one episode over the whole run, across restarts of this actor: the
+  // learner's episodes.csv can then show that no episode was inserted twice.
+  uint64_t next_episode_id_ =
+      static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                std::chrono::system_clock::now().time_since_epoch())
+                                .count());
   uint32_t evaluation_index_ = 0;
   uint64_t evaluation_round_ = 0;
   ActorNodeResult result_;

@@ -43,6 +43,9 @@ struct Episode {
   int64_t policy_version = 0;
   bool evaluation = false;
   std::string target_label;  // e.g. the target's branch, for per-branch reports
+  // Where it came from, for the run's records (episodes.csv): the actor and the actor's episode
+  // id, which is unique over the actor's restarts; -1 for the episodes of a local trainer.
+  int64_t source_actor = -1, source_episode = -1;
 
   int transitions() const { return static_cast<int>(actions.cols()); }
 };

@@ -122,7 +122,8 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool resume,
   }
   episodes_csv_ = std::make_unique<CsvFile>(
       dir_ / "episodes.csv",
-      "wall_s,kind,episode,outcome,steps,target,policy_version,rotation_sign_changes");
+      "wall_s,kind,episode,outcome,steps,target,policy_version,rotation_sign_changes,actor,"
+      "actor_episode");
   evaluations_csv_ = std::make_unique<CsvFile>(
       dir_ / "evaluations.csv",
       "round,training_env_steps,training_episodes,updates,wall_s,success_rate,success,"
@@ -183,14 +184,13 @@ std::optional<checkpoint::Checkpoint> RunDirectory::ReadNewestCheckpoint() const
   return std::move(newest.checkpoint);
 }
 
-void RunDirectory::RecordEpisode(double wall_s, bool evaluation, int64_t index,
-                                 EpisodeOutcome outcome, int steps, const std::string& target,
-                                 int64_t policy_version, int rotation_sign_changes) {
+void RunDirectory::RecordEpisode(const EpisodeRow& r) {
   std::lock_guard<std::mutex> lock(mutex_);
-  episodes_csv_->Row(Format("%.1f,%s,%lld,%s,%d,%s,%lld,%d", wall_s,
-                            evaluation ? "evaluation" : "training", static_cast<long long>(index),
-                            OutcomeName(outcome), steps, target.c_str(),
-                            static_cast<long long>(policy_version), rotation_sign_changes));
+  episodes_csv_->Row(Format(
+      "%.1f,%s,%lld,%s,%d,%s,%lld,%d,%lld,%lld", r.wall_s, r.evaluation ? "evaluation" : "training",
+      static_cast<long long>(r.index), OutcomeName(r.outcome), r.steps, r.target.c_str(),
+      static_cast<long long>(r.policy_version), r.rotation_sign_changes,
+      static_cast<long long>(r.source_actor), static_cast<long long>(r.source_episode)));
 }
 
 void RunDirectory::RecordRound(const EvaluationRound& r) {

@@ -4,7 +4,8 @@
 //   config.pbtxt        the effective configuration (kept as it was when a run is resumed)
 //   metrics.csv         one row per progress period (MetricsRow), logged as a progress line too
 //   evaluations.csv     one row per finished evaluation round
-//   episodes.csv        one row per finished episode, training and evaluation
+//   episodes.csv        one row per finished episode, training and evaluation; a training
+//                       episode of an actor names it and the actor's episode id
 //   learning_curve.png  evaluation success (and training success) over training env steps,
 //                       redrawn on demand (like the paper's Fig. 4)
 //   checkpoints/        ckpt-<updates>.gwck, the newest keep_last of them (written atomically,
@@ -54,6 +55,19 @@ struct CheckpointWrite {
   bool ok() const { return error.empty(); }
 };
 
+// One row of episodes.csv.
+struct EpisodeRow {
+  double wall_s = 0;
+  bool evaluation = false;
+  int64_t index = 0;  // the run's count of training (or evaluation) episodes
+  EpisodeOutcome outcome = EpisodeOutcome::kTimeout;
+  int steps = 0;
+  std::string target;
+  int64_t policy_version = 0;
+  int rotation_sign_changes = -1;
+  int64_t source_actor = -1, source_episode = -1;  // Episode::source_*
+};
+
 class RunDirectory {
  public:
   // Creates the folder and checkpoints/, writes config.pbtxt (unless resuming a run that has
@@ -67,9 +81,7 @@ class RunDirectory {
   // CheckpointError if the run has none that reads back; nullopt for a new run.
   std::optional<checkpoint::Checkpoint> ReadNewestCheckpoint() const;
 
-  void RecordEpisode(double wall_s, bool evaluation, int64_t index, EpisodeOutcome outcome,
-                     int steps, const std::string& target, int64_t policy_version,
-                     int rotation_sign_changes);
+  void RecordEpisode(const EpisodeRow& row);
   // evaluations.csv row, a log line, and a point of the curve.
   void RecordRound(const EvaluationRound& round);
   // metrics.csv row and the progress log line.

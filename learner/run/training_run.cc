@@ -51,8 +51,9 @@ void TrainingRun::RecordTrainingEpisode(const Episode& e, int rotation_sign_chan
   progress_.training_env_steps += e.transitions();
   recent_training_success_.push_back(e.outcome == EpisodeOutcome::kSuccess);
   if (recent_training_success_.size() > kSuccessWindow) recent_training_success_.pop_front();
-  run_.RecordEpisode(WallS(), false, progress_.training_episodes, e.outcome, e.transitions(),
-                     e.target_label, e.policy_version, rotation_sign_changes);
+  run_.RecordEpisode({WallS(), false, progress_.training_episodes, e.outcome, e.transitions(),
+                      e.target_label, e.policy_version, rotation_sign_changes, e.source_actor,
+                      e.source_episode});
 }
 
 const EvaluationRound* TrainingRun::MaybeOpenRound(int64_t due_count) {
@@ -71,8 +72,8 @@ std::optional<EvaluationRound> TrainingRun::RecordEvaluationEpisode(
   const double wall_s = WallS();
   ++progress_.evaluation_episodes;
   progress_.evaluation_env_steps += steps;
-  run_.RecordEpisode(wall_s, true, progress_.evaluation_episodes, outcome, steps, target,
-                     policy_version, rotation_sign_changes);
+  run_.RecordEpisode({wall_s, true, progress_.evaluation_episodes, outcome, steps, target,
+                      policy_version, rotation_sign_changes});
   if (!schedule_.is_open() || schedule_.open_round().round != round) return std::nullopt;
   std::optional<EvaluationRound> done = schedule_.Record(outcome);
   if (!done) return std::nullopt;

@@ -257,6 +257,8 @@ Episode EpisodeAssembler::Finish(const Partial& p, const EpisodeChunk& last) con
   for (int i = 0; i < g; ++i) e.goal[i] = p.desired_goal[gi + i];
   e.outcome = static_cast<EpisodeOutcome>(static_cast<int>(last.outcome()) - 1);
   e.policy_version = static_cast<int64_t>(p.policy_version);
+  e.source_actor = last.actor_id();
+  e.source_episode = static_cast<int64_t>(p.episode_id);
   return e;
 }
 

@@ -352,7 +352,7 @@ TEST_F(FullDisk, ACheckpointThatDoesNotFitLeavesTheLastGoodOneAndTrainingGoesOn)
   Feed(learner.get(), &rng, 6, 5);
   const std::filesystem::path good = run.WriteCheckpoint(*learner, {}, true, 3);
   const std::string good_bytes = gw::testing::ReadFile(good.string());
-  run.RecordEpisode(1.0, false, 1, EpisodeOutcome::kSuccess, 10, "a", 1, 0);
+  run.RecordEpisode({1.0, false, 1, EpisodeOutcome::kSuccess, 10, "a", 1, 0});
   const std::string episodes_before = gw::testing::ReadFile((dir_ / "episodes.csv").string());
 
   const std::string filler = disk_->FillUp();
@@ -371,7 +371,7 @@ TEST_F(FullDisk, ACheckpointThatDoesNotFitLeavesTheLastGoodOneAndTrainingGoesOn)
   }
   // A row that does not fit is dropped whole: no half row for the next one to run into. (The
   // file's last page has room for short rows; this one is longer than a page.)
-  run.RecordEpisode(2.0, false, 2, EpisodeOutcome::kTimeout, 10, std::string(5000, 'x'), 1, 0);
+  run.RecordEpisode({2.0, false, 2, EpisodeOutcome::kTimeout, 10, std::string(5000, 'x'), 1, 0});
   EXPECT_EQ(gw::testing::ReadFile((dir_ / "episodes.csv").string()), episodes_before);
   // The last good checkpoint is intact and nothing half-written lies beside it.
   EXPECT_EQ(ListCheckpoints(dir_), std::vector<std::filesystem::path>{good});
@@ -391,9 +391,9 @@ TEST_F(FullDisk, ACheckpointThatDoesNotFitLeavesTheLastGoodOneAndTrainingGoesOn)
   ASSERT_TRUE(again.has_value());
   EXPECT_TRUE(again->ok()) << again->error;
   EXPECT_EQ(ListCheckpoints(dir_).front(), again->file);
-  run.RecordEpisode(3.0, false, 3, EpisodeOutcome::kSuccess, 10, "a", 1, 0);
+  run.RecordEpisode({3.0, false, 3, EpisodeOutcome::kSuccess, 10, "a", 1, 0, 4, 17});
   EXPECT_EQ(gw::testing::ReadFile((dir_ / "episodes.csv").string()),
-            episodes_before + "3.0,training,3,success,10,a,1,0\n");
+            episodes_before + "3.0,training,3,success,10,a,1,0,4,17\n");
 }
 
 }  // namespace
