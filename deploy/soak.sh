@@ -3,6 +3,7 @@
 #
 # Usage: deploy/soak.sh [--minutes M] [--actors N] [--loss-percent P] [--delay-ms D]
 #                       [--learner-kill-every-s S] [--run-dir DIR] [--domain ID] [--seed X]
+#        deploy/soak.sh --verdict-only --run-dir DIR   (judges a finished soak's files again)
 #
 # Defaults: 30 minutes, 15 actors on the built-in porcine liver model (deploy/config, with a
 # checkpoint every 60 s instead of 300), 2 % loss, 5 ms delay, the learner killed about every
@@ -17,8 +18,8 @@
 # stopped (`cluster.sh down`) and the verdict, DIR/soak/report.txt, checks:
 #   - every training episode the learner inserted is whole (1..max_episode_steps steps) and was
 #     inserted once: (actor, actor_episode) is unique over the whole of episodes.csv;
-#   - after each resume the replay held exactly what the checkpoint it resumed from held, and
-#     every transition of the episodes counted up to that checkpoint (replay = env steps);
+#   - after each resume the replay held exactly what the checkpoint it resumed from held, and,
+#     until the replay is full, every transition of the episodes counted (replay = env steps);
 #   - every learner kill was followed by a resume, and no checkpoint was refused;
 #   - the success curve went on rising: the best of the last third of the evaluation rounds is
 #     above the first round;
@@ -42,7 +43,9 @@ learner_kill_every_s=300
 run_dir=""
 domain=90
 seed=$$
+verdict_only=0
 while [[ $# -gt 0 ]]; do
+  if [[ "$1" == --verdict-only ]]; then verdict_only=1; shift; continue; fi
   [[ $# -ge 2 && -n "$2" && "$2" != --* ]] || { [[ "$1" == -h || "$1" == --help ]] && { usage; exit 0; }; die_usage "$1 expects a value"; }
   case "$1" in
     --minutes) minutes=$2 ;;
@@ -64,9 +67,14 @@ done
   die_usage "--loss-percent expects a number in 0..50, got '$loss_percent'"
 (( minutes >= 1 && actors >= 1 && learner_kill_every_s >= 30 && domain <= 232 )) ||
   die_usage "--minutes >= 1, --actors >= 1, --learner-kill-every-s >= 30, --domain <= 232"
-[[ $EUID -eq 0 ]] || { echo "soak.sh: needs root (it makes a network namespace)" >&2; exit 1; }
+if (( verdict_only )); then
+  [[ -n "$run_dir" && -f "$run_dir/soak/run.txt" ]] ||
+    die_usage "--verdict-only needs --run-dir of a finished soak (with soak/run.txt)"
+fi
+(( verdict_only )) || [[ $EUID -eq 0 ]] || { echo "soak.sh: needs root (it makes a network namespace)" >&2; exit 1; }
 command -v ip >/dev/null || { echo "soak.sh: needs ip (Debian package iproute2)" >&2; exit 1; }
 
+if (( ! verdict_only )); then
 run_dir=${run_dir:-$repo_root/runs/soak-$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$run_dir/soak"
 run_dir=$(cd "$run_dir" && pwd)
@@ -187,6 +195,24 @@ left_pids=$(ip netns pids "$netns" 2>/dev/null | tr '\n' ' ' || true)
 [[ -n "${left_pids// }" ]] && kill -KILL $left_pids 2>/dev/null || true
 ip netns del "$netns" 2>/dev/null || true
 trap - EXIT
+new_shm=$(comm -13 "$shm_before" <(ls -1 /dev/shm) | tr '\n' ' ')
+netns_left=$(ip netns list | grep -c "^$netns\b" || true)
+rm -f "$shm_before"
+# What the verdict needs besides the run's files (the verdict can be drawn again from them).
+{
+  echo "minutes=$minutes"; echo "actors=$actors"; echo "domain=$domain"; echo "seed=$seed"
+  echo "loss_method='$loss_method'"; echo "dropped='$dropped'"; echo "left_pids='$left_pids'"
+  echo "new_shm='$new_shm'"; echo "netns_left=$netns_left"
+} > "$soak_dir/run.txt"
+
+fi
+run_dir=$(cd "$run_dir" && pwd)
+soak_dir=$run_dir/soak
+source "$soak_dir/run.txt"
+faults=$soak_dir/faults.csv
+actor_kills=$(grep -c ',actor-[0-9]*,[0-9]*,SIGKILL,' "$faults" || true)
+actor_stops=$(grep -c ',SIGSTOP,' "$faults" || true)
+learner_kills=$(grep -c ',learner,[0-9]*,SIGKILL,' "$faults" || true)
 
 # ---- the verdict ---------------------------------------------------------------------------
 report=$soak_dir/report.txt
@@ -202,6 +228,7 @@ check() {  # check OK|FAIL TEXT
 } > "$report"
 
 max_steps=$(sed -n 's/^ *max_episode_steps: *\([0-9]*\).*/\1/p' "$run_dir/config.pbtxt" | head -1)
+capacity=$(sed -n '/^replay {/,/^}/s/^ *capacity: *\([0-9]*\).*/\1/p' "$run_dir/config.pbtxt" | head -1)
 # episodes.csv: wall_s,kind,episode,outcome,steps,target,policy_version,rotation_sign_changes,actor,actor_episode
 read -r training duplicates bad_steps < <(awk -F, -v max="${max_steps:-1000000}" '
   NR > 1 && $2 == "training" && $9 >= 0 {
@@ -224,19 +251,19 @@ check "$([[ -z "$stalled" ]] && echo OK || echo FAIL)" \
 
 # learner.log: "checkpoint ckpt-U.gwck holds replay R transitions" before each
 # "resumed at U updates, ..., E env steps, replay R transitions".
-read -r resumes replay_mismatch steps_mismatch < <(sed -n \
+read -r resumes replay_mismatch steps_mismatch wrapped < <(sed -n \
   -e 's/.*checkpoint \(ckpt-[0-9]*\.gwck\) holds replay \([0-9]*\) transitions.*/held \1 \2/p' \
   -e 's/.*resuming from .*\/\(ckpt-[0-9]*\.gwck\)$/from \1/p' \
-  -e 's/.*resumed at .* \([0-9]*\) env steps, replay \([0-9]*\) transitions.*/resumed \1 \2/p' \
-  "$run_dir/logs/learner.log" | awk '
+  -e 's/.*resumed at .* \([0-9]*\) training episodes, \([0-9]*\) env steps, replay \([0-9]*\) transitions.*/resumed \2 \3 \1/p' \
+  "$run_dir/logs/learner.log" | awk -v capacity="${capacity:-0}" '
   $1 == "held" { held[$2] = $3 }
   $1 == "from" { from = $2 }
-  $1 == "resumed" { ++n; if (!(from in held) || held[from] != $3) ++bad; if ($2 != $3) ++steps_bad }
-  END { printf "%d %d %d\n", n, bad, steps_bad }')
+  $1 == "resumed" { ++n; if (!(from in held) || held[from] != $3) ++bad; if (capacity > 0 && $2 + $4 > capacity) ++wrapped; else if ($2 != $3) ++steps_bad }
+  END { printf "%d %d %d %d\n", n, bad, steps_bad, wrapped }')
 check "$( (( resumes >= learner_kills && replay_mismatch == 0 )) && echo OK || echo FAIL)" \
   "$resumes resumes after $learner_kills learner kills; $replay_mismatch with a replay other than its checkpoint's"
 check "$( (( steps_mismatch == 0 )) && echo OK || echo FAIL)" \
-  "$steps_mismatch resumes whose replay did not hold every transition counted (replay != env steps)"
+  "$steps_mismatch resumes whose replay did not hold every transition counted (replay != env steps; $wrapped resumed with a full replay, ${capacity:-?} slots, not countable so)"
 refused=$(grep -c "checkpoint refused" "$run_dir/logs/learner.log" || true)
 check "$( (( refused == 0 )) && echo OK || echo FAIL)" "$refused checkpoints refused"
 
@@ -251,11 +278,8 @@ check "$([[ $rising == yes ]] && echo OK || echo FAIL)" "success over the rounds
 # Every process of the cluster ran inside the namespace: what is left there is a leak.
 check "$([[ -z "${left_pids// }" ]] && echo OK || echo FAIL)" \
   "processes left in the namespace: ${left_pids:-none}"
-new_shm=$(comm -13 "$shm_before" <(ls -1 /dev/shm) | tr '\n' ' ')
 check "$([[ -z "${new_shm// }" ]] && echo OK || echo FAIL)" "new /dev/shm files: ${new_shm:-none}"
-netns_left=$(ip netns list | grep -c "^$netns\b" || true)
 check "$( (( netns_left == 0 )) && echo OK || echo FAIL)" "network namespace removed"
-rm -f "$shm_before"
 
 cat "$report"
 log "report: $report; learning curve: $run_dir/learning_curve.png"
