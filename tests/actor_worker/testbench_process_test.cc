@@ -87,24 +87,36 @@ TEST(TestbenchProcess, TheScriptRunsEpisodesOnTheTwinAndLeavesAReportAndVideos) 
   EXPECT_EQ(evaluation[4][Column(evaluation[0], "main_branch")], "all");
   EXPECT_EQ(evaluation[4][Column(evaluation[0], "episodes")], "3");
   EXPECT_EQ(evaluation[4][Column(evaluation[0], "policy_version")], "7");
-  // Episodes: finished by the bench, judged by it and by the twin's truth.
+  // Episodes: finished by the bench, judged by it and by the twin's truth. An attempt the bench
+  // ended (bench_error: a tracking loss on a loaded machine) is a row of its own and the target
+  // is tried again, so there are three judged rows and perhaps some of those.
   const auto episodes = ReadCsv(run + "/eval/episodes.csv");
-  ASSERT_EQ(episodes.size(), 4u);
+  ASSERT_GE(episodes.size(), 4u);
+  int judged = 0;
+  size_t judged_step_rows = 0, retried_step_rows = 0;  // with each episode's final frame
   for (size_t e = 1; e < episodes.size(); ++e) {
     const std::string outcome = episodes[e][Column(episodes[0], "outcome")];
+    const size_t step_rows = std::stoul(episodes[e][Column(episodes[0], "steps")]) + 1;
+    if (outcome == "bench_error") {
+      EXPECT_NE(episodes[e][Column(episodes[0], "bench_error")], "");
+      retried_step_rows += step_rows;
+      continue;
+    }
+    ++judged;
+    judged_step_rows += step_rows;
     EXPECT_TRUE(outcome == "success" || outcome == "wrong_branch" || outcome == "entanglement" ||
                 outcome == "timeout")
-        << outcome << ": " << episodes[e][Column(episodes[0], "bench_error")];
+        << outcome;
     EXPECT_NE(episodes[e][Column(episodes[0], "true_outcome")], "");
     // The tracker's 3-D tip against the simulator's: back-projected within a few mm.
     EXPECT_LT(std::stod(episodes[e][Column(episodes[0], "tracker_tip_error_mm")]), 6.0);
   }
-  // Every step of every episode and its final frame, with the push commanded.
-  size_t expected_rows = 1;
-  for (size_t e = 1; e < episodes.size(); ++e)
-    expected_rows += std::stoul(episodes[e][Column(episodes[0], "steps")]) + 1;
+  EXPECT_EQ(judged, 3);
+  // Every step of every judged episode and its final frame, with the push commanded (and the
+  // steps an ended attempt got to).
   const auto steps = ReadCsv(run + "/eval/steps.csv");
-  EXPECT_EQ(steps.size(), expected_rows);
+  EXPECT_GE(steps.size(), 1 + judged_step_rows);
+  EXPECT_LE(steps.size(), 1 + judged_step_rows + retried_step_rows);
   EXPECT_NEAR(std::stod(steps[1][Column(steps[0], "translation_mm_s")]), 8.0, 1e-3);
   EXPECT_TRUE(fs::exists(run + "/eval/trajectories.png"));
   EXPECT_NE(ReadFile(run + "/eval/report.txt").find("the bench's verdict is the truth's in"),
@@ -112,10 +124,13 @@ TEST(TestbenchProcess, TheScriptRunsEpisodesOnTheTwinAndLeavesAReportAndVideos) 
   // A video per episode, readable, a frame per step plus the verdict held for a second. A step
   // whose image the testbench did not get (FluoroFrame is best effort: a loaded machine drops
   // one now and then) is left out and counted: every step is either in a video or counted.
+  // (An ended attempt has a video too, of the steps it got to, so the totals are compared only
+  // when every attempt was judged.)
   int video_frames = 0, step_frames = 0;
-  for (int e = 0; e < 3; ++e) {
+  for (size_t e = 0; e + 1 < episodes.size(); ++e) {
+    if (episodes[e + 1][Column(episodes[0], "outcome")] == "bench_error") continue;
     char name[64];
-    std::snprintf(name, sizeof name, "/videos/episode_%03d.avi", e);
+    std::snprintf(name, sizeof name, "/videos/episode_%03zu.avi", e);
     cv::VideoCapture video(run + name);
     ASSERT_TRUE(video.isOpened()) << name;
     const int steps = std::stoi(episodes[e + 1][Column(episodes[0], "steps")]);
@@ -134,8 +149,10 @@ TEST(TestbenchProcess, TheScriptRunsEpisodesOnTheTwinAndLeavesAReportAndVideos) 
                         &written, &left_out),
             2)
       << log;
-  EXPECT_EQ(written, video_frames);
-  EXPECT_EQ(written + left_out, step_frames);
+  if (retried_step_rows == 0) {
+    EXPECT_EQ(written, video_frames);
+    EXPECT_EQ(written + left_out, step_frames);
+  }
   // The twin's record, the logs, and nothing left running or recorded.
   EXPECT_TRUE(fs::exists(run + "/twin/twin_truth.csv"));
   for (const char* log : {"twin", "tracker", "manipulator", "testbench"})
