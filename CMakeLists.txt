@@ -9,6 +9,7 @@ endif()
 
 option(GWNAV_NATIVE "Compile with -march=native (2-4x faster dense and banded maths)" ON)
 option(GWNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GWNAV_TSAN "Build with ThreadSanitizer (not together with GWNAV_SANITIZE)" OFF)
 option(GWNAV_BUILD_TESTS "Build tests and benchmarks" ON)
 # libFuzzer targets (tests/fuzz/): needs clang; instruments every library for coverage and
 # checks it with AddressSanitizer + UBSan. deploy/fuzz.sh configures such a build of its own.
@@ -42,6 +43,13 @@ endif()
 if(GWNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(GWNAV_TSAN)
+  if(GWNAV_SANITIZE OR GWNAV_FUZZ)
+    message(FATAL_ERROR "GWNAV_TSAN cannot be combined with GWNAV_SANITIZE or GWNAV_FUZZ")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Threads REQUIRED)

@@ -43,10 +43,21 @@ if(GWNAV_SANITIZE)
   # Everything else AddressSanitizer and UBSan find still fails the test.
   list(APPEND GWNAV_TEST_ENV_MODIFICATION "ASAN_OPTIONS=set:new_delete_type_mismatch=0")
 endif()
+if(GWNAV_TSAN)
+  # Races inside the uninstrumented libfastrtps are its own (TSan cannot see its atomics);
+  # every report with a frame of ours fails the test, in the test and in the processes it starts.
+  list(APPEND GWNAV_TEST_ENV_MODIFICATION
+    "TSAN_OPTIONS=set:halt_on_error=1 exitcode=66 suppressions=${CMAKE_SOURCE_DIR}/tests/tsan_suppressions.txt")
+endif()
 
-# gwnav_test(NAME LABEL SOURCES ... LIBS ... [TIMEOUT s] [RUN_SERIAL])
+# gwnav_test(NAME LABEL SOURCES ... LIBS ... [TIMEOUT s] [RUN_SERIAL] [THREADS])
+# THREADS: the test runs code of ours on several threads (or starts processes that do); it is
+# also labelled "threads", the set deploy/tsan.sh runs under ThreadSanitizer.
 function(gwnav_test name label)
-  cmake_parse_arguments(T "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "RUN_SERIAL;THREADS" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(T_THREADS)
+    list(APPEND label threads)
+  endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
@@ -56,7 +67,7 @@ function(gwnav_test name label)
   gwnav_allocate_domain(domain)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
-    LABELS ${label}
+    LABELS "${label}"
     TIMEOUT ${T_TIMEOUT}
     RUN_SERIAL ${T_RUN_SERIAL}
     ENVIRONMENT "GWNAV_TEST_DOMAIN=${domain};GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml;GWNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GWNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"

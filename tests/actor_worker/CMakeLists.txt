@@ -1,7 +1,7 @@
 gwnav_test(navigation_task_test unit SOURCES navigation_task_test.cc LIBS actor_worker)
 gwnav_test(her_relabel_task_test unit SOURCES her_relabel_task_test.cc LIBS actor_worker)
 gwnav_test(gw_train_local_cli_test integration SOURCES gw_train_local_cli_test.cc
-           LIBS learner TIMEOUT 600)
+           LIBS learner TIMEOUT 600 THREADS)
 add_dependencies(gw_train_local_cli_test gw-train-local gw-eval)
 gwnav_test(bench_wire_environment_test unit SOURCES bench_wire_environment_test.cc
            LIBS actor_testbench actor_worker)
@@ -10,5 +10,5 @@ gwnav_test(testbench_process_test integration SOURCES testbench_process_test.cc
            LIBS actor_testbench idl opencv_videoio TIMEOUT 300)
 add_dependencies(testbench_process_test gw-testbench gw-twin gw-tracker gw-manipulator)
 gwnav_test(bench_episode_video_test unit SOURCES bench_episode_video_test.cc
-           LIBS actor_testbench opencv_videoio)
+           LIBS actor_testbench opencv_videoio THREADS)
 gwnav_test(testbench_parts_test unit SOURCES testbench_parts_test.cc LIBS actor_testbench)

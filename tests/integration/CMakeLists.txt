@@ -33,7 +33,7 @@ set_tests_properties(loopback_only_test PROPERTIES
 # The distributed actor-learner as processes (gw-learner, gw-actor), and the local cluster
 # script that supervises them.
 gwnav_test(distributed_training_test integration SOURCES distributed_training_test.cc
-           LIBS idl idl_config runtime TIMEOUT 400)
+           LIBS idl idl_config runtime TIMEOUT 400 THREADS)
 add_dependencies(distributed_training_test gw-learner gw-actor)
 # Serial: it compares /dev/shm before and after.
 gwnav_allocate_domain(cluster_script_domain)

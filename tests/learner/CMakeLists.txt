@@ -1,7 +1,7 @@
 gwnav_test(mlp_test unit SOURCES mlp_test.cc LIBS learner)
 gwnav_test(rate_limiter_test unit SOURCES rate_limiter_test.cc LIBS learner)
 gwnav_test(replay_her_test unit SOURCES replay_her_test.cc LIBS learner)
-gwnav_test(checkpoint_test unit SOURCES checkpoint_test.cc LIBS learner)
+gwnav_test(checkpoint_test unit SOURCES checkpoint_test.cc LIBS learner THREADS)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS dnn)
 gwnav_test(onnx_parity_test unit SOURCES onnx_parity_test.cc LIBS learner opencv_dnn)
 gwnav_test(learner_allocation_test unit SOURCES learner_allocation_test.cc
