@@ -40,8 +40,10 @@ set(GWNAV_TEST_ENV_MODIFICATION
 if(GWNAV_SANITIZE)
   # Debian's libfastrtps 2.9.1 frees an RTPSReader member with a sized delete of the wrong
   # size (inside the library, seen in ~RTPSReader): not ours to fix, so that one check is off.
-  # Everything else AddressSanitizer and UBSan find still fails the test.
-  list(APPEND GWNAV_TEST_ENV_MODIFICATION "ASAN_OPTIONS=set:new_delete_type_mismatch=0")
+  # Everything else AddressSanitizer and UBSan find still fails the test, and every leak but
+  # the OpenSSL objects Fast DDS's security plugins lose (tests/lsan_suppressions.txt).
+  list(APPEND GWNAV_TEST_ENV_MODIFICATION "ASAN_OPTIONS=set:new_delete_type_mismatch=0"
+    "LSAN_OPTIONS=set:suppressions=${CMAKE_SOURCE_DIR}/tests/lsan_suppressions.txt")
 endif()
 if(GWNAV_TSAN)
   # Races inside the uninstrumented libfastrtps are its own (TSan cannot see its atomics);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,9 +24,15 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::string output_pat
   args.push_back(nullptr);
   const int fd = ::open(output_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot create " + output_path_);
+  const pid_t test_pid = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
+    // A test process that dies without running destructors (a sanitizer's abort, a crash)
+    // takes its children with it instead of leaving them on its DDS domain. (The signal comes
+    // when the forking thread ends: tests start children from their main thread.)
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != test_pid) _exit(127);  // it died before prctl took effect
     // No child reads the test's terminal: stdin is /dev/null.
     const int null_fd = ::open("/dev/null", O_RDONLY);
     if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);

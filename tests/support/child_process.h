@@ -1,6 +1,7 @@
 // A child process for multi-process tests and benchmarks: started with fork + exec, its stdin
 // /dev/null, its stdout and stderr written to a file, always ended (SIGKILL by recorded pid, then
-// reaped) when the object goes away, so no test leaves a process behind.
+// reaped) when the object goes away, and killed by the kernel (PR_SET_PDEATHSIG) if the test
+// process dies without getting that far, so no test leaves a process behind.
 #pragma once
 
 #include <sys/types.h>

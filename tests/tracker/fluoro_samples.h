@@ -22,7 +22,7 @@ inline gw::tb::v2::FluoroFrame ToFluoroFrame(const cv::Mat& image, uint64_t fram
   frame.pixel_pitch_mm(pixel_pitch_mm);
   std::vector<uint8_t> pixels(image.total() * image.elemSize());
   const cv::Mat continuous = image.isContinuous() ? image : image.clone();
-  std::memcpy(pixels.data(), continuous.data, pixels.size());
+  if (!pixels.empty()) std::memcpy(pixels.data(), continuous.data, pixels.size());  // 0x0 too
   frame.pixels(std::move(pixels));
   return frame;
 }
