@@ -43,4 +43,12 @@ test_tmp=$(mktemp -d "${TMPDIR:-/tmp}/gwnav_tsan.XXXXXX")
 trap 'rm -rf "$test_tmp"' EXIT
 log "running them (ctest -L threads)"
 cd "$build_dir"
-TMPDIR="$test_tmp" ctest --output-on-failure --no-tests=error -j "$jobs" -L threads
+status=0
+TMPDIR="$test_tmp" ctest --output-on-failure --no-tests=error -j "$jobs" -L threads \
+  2>&1 | tee "$build_dir/tsan_tests.log" || status=$?
+[[ ${PIPESTATUS[0]} -eq 0 ]] || status=1
+# A test can also fail on time alone (TSan runs code 5-15x slower); what TSan found is this:
+reports=$(grep -c "WARNING: ThreadSanitizer" "$build_dir/tsan_tests.log" || true)
+log "$reports ThreadSanitizer reports (full output: $build_dir/tsan_tests.log)"
+(( reports == 0 )) || status=1
+exit "$status"
