@@ -5,7 +5,8 @@
 #
 # Usage:
 #   deploy/pki.sh create --out DIR [--ca-dir CADIR] [--days N] [--ca-days N]
-#                        [--not-before DATE --not-after DATE] [--domains MIN-MAX] [--force]
+#                        [--not-before DATE --not-after DATE] [--domains MIN-MAX]
+#                        [--hosts NAME,NAME,...] [--force]
 #   deploy/pki.sh check  DIR
 #
 # create writes DIR (hand it to the machines: it holds every role's key and no CA key) and keeps
@@ -14,8 +15,12 @@
 # every machine trusts. Certificates and grants are valid for --days (default 365) from now, or
 # from --not-before to --not-after (any date GNU date reads, UTC); the CAs for --ca-days (3650).
 # Grants cover DDS domains --domains (default 0-232). --force replaces an existing DIR.
-# check verifies DIR: every role's certificate against the identity CA and the clock, its key
-# against its certificate, and the governance and permissions signatures; exit 1 on a problem.
+# --hosts gives every machine its own keys: DIR/NAME/ is a complete folder for machine NAME
+# (certificate subjects O=gwnav,OU=NAME,CN=role), and the permissions grant each host's subjects,
+# so a key copied off one machine is not a key of the others. Hand each machine only its folder.
+# check verifies DIR (each host folder of a --hosts DIR): every role's certificate against the
+# identity CA and the clock, its key against its certificate, and the governance and
+# permissions signatures; exit 1 on a problem.
 #
 # Roles and what they may do (only testbench and teleop may command the wire, only the
 # manipulator hears the commands, the monitor only reads):
@@ -128,12 +133,13 @@ permissions_xml() {  # min max not_before not_after role=subject...
      xsi:noNamespaceSchemaLocation="omg_shared_ca_permissions.xsd">
   <permissions>
 EOF
-  local entry role subject
-  for entry in "$@"; do
+  local entry role subject grant
+  for entry in "$@"; do  # GRANT_NAME:ROLE=SUBJECT
+    grant=${entry%%:*} entry=${entry#*:}
     role=${entry%%=*} subject=${entry#*=}
     # shellcheck disable=SC2046  # the topic lists are words on purpose
     cat <<EOF
-    <grant name="gwnav_$role">
+    <grant name="$grant">
       <subject_name>$subject</subject_name>
       <validity><not_before>$from</not_before><not_after>$until</not_after></validity>
       <allow_rule>
@@ -151,13 +157,15 @@ EOF
 # ---- create --------------------------------------------------------------------------------
 create() {
   local out="" ca_dir="" days=365 ca_days=3650 not_before="" not_after="" domains="0-232" force=0
+  local host_list=""
   while [[ $# -gt 0 ]]; do
     case "$1" in
-      --out|--ca-dir|--days|--ca-days|--not-before|--not-after|--domains)
+      --out|--ca-dir|--days|--ca-days|--not-before|--not-after|--domains|--hosts)
         [[ $# -ge 2 && -n "$2" ]] || die_usage "$1 expects a value"
         case "$1" in
           --out) out=$2 ;; --ca-dir) ca_dir=$2 ;; --days) days=$2 ;; --ca-days) ca_days=$2 ;;
           --not-before) not_before=$2 ;; --not-after) not_after=$2 ;; --domains) domains=$2 ;;
+          --hosts) host_list=$2 ;;
         esac
         shift 2 ;;
       --force) force=1; shift ;;
@@ -175,6 +183,15 @@ create() {
   (( min <= max && max <= 232 )) || die_usage "--domains must lie in 0-232 with MIN <= MAX, got '$domains'"
   [[ -z "$not_before" && -z "$not_after" ]] || [[ -n "$not_before" && -n "$not_after" ]] ||
     die_usage "--not-before and --not-after go together"
+  local hosts=("") host  # one folder, DIR itself, unless --hosts names machines
+  if [[ -n "$host_list" ]]; then
+    IFS=, read -r -a hosts <<< "$host_list"
+    for host in "${hosts[@]}"; do
+      [[ "$host" =~ ^[A-Za-z0-9][A-Za-z0-9.-]{0,62}$ ]] ||
+        die_usage "--hosts expects names of letters, digits, '.' and '-', got '$host'"
+    done
+    [[ $(printf '%s\n' "${hosts[@]}" | sort | uniq -d) == "" ]] || die_usage "--hosts names a host twice"
+  fi
 
   local from_s until_s
   if [[ -n "$not_before" ]]; then
@@ -193,7 +210,7 @@ create() {
   local work
   work=$(mktemp -d)
   trap 'rm -rf -- "$work"' RETURN
-  mkdir -p "$out/roles" "$ca_dir"
+  mkdir -p "$out" "$ca_dir"
   chmod 700 "$ca_dir"
 
   # The CAs: reused when CADIR has them.
@@ -209,7 +226,7 @@ create() {
         -addext keyUsage=critical,keyCertSign,cRLSign,digitalSignature
       log "new $ca: $ca_dir/$ca.pem"
     fi
-    cp "$ca_dir/$ca.pem" "$out/$ca.pem"
+    cp "$ca_dir/$ca.pem" "$work/$ca.pem"
   done
 
   # `openssl ca` is the one command that takes explicit validity dates.
@@ -227,6 +244,7 @@ copy_extensions = none
 x509_extensions = role_cert
 [ any_name ]
 organizationName = supplied
+organizationalUnitName = optional
 commonName = supplied
 [ role_cert ]
 basicConstraints = critical,CA:FALSE
@@ -237,17 +255,21 @@ EOF
   local start end
   start=$(date -u -d "@$from_s" +%Y%m%d%H%M%SZ) end=$(date -u -d "@$until_s" +%Y%m%d%H%M%SZ)
 
-  local role grants=()
-  for role in $roles; do
-    mkdir -p "$out/roles/$role"
-    (umask 077; openssl ecparam -name prime256v1 -genkey -noout -out "$out/roles/$role/key.pem")
-    openssl req -new -sha256 -key "$out/roles/$role/key.pem" -subj "/O=gwnav/CN=$role" \
-      -out "$work/$role.csr"
-    openssl ca -batch -notext -config "$work/ca.cnf" -cert "$ca_dir/identity_ca.pem" \
-      -keyfile "$ca_dir/identity_ca.key" -startdate "$start" -enddate "$end" \
-      -in "$work/$role.csr" -out "$out/roles/$role/cert.pem" 2>"$work/ca.log" ||
-      { cat "$work/ca.log" >&2; die "could not sign the certificate of $role"; }
-    grants+=("$role=$(openssl x509 -in "$out/roles/$role/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')")
+  local role grants=() folder subject grant
+  for host in "${hosts[@]}"; do
+    folder=$out${host:+/$host}
+    for role in $roles; do
+      mkdir -p "$folder/roles/$role"
+      (umask 077; openssl ecparam -name prime256v1 -genkey -noout -out "$folder/roles/$role/key.pem")
+      subject="/O=gwnav${host:+/OU=$host}/CN=$role" grant="gwnav_$role${host:+_$host}"
+      openssl req -new -sha256 -key "$folder/roles/$role/key.pem" -subj "$subject" \
+        -out "$work/$role.csr"
+      openssl ca -batch -notext -config "$work/ca.cnf" -cert "$ca_dir/identity_ca.pem" \
+        -keyfile "$ca_dir/identity_ca.key" -startdate "$start" -enddate "$end" \
+        -in "$work/$role.csr" -out "$folder/roles/$role/cert.pem" 2>"$work/ca.log" ||
+        { cat "$work/ca.log" >&2; die "could not sign the certificate of $role${host:+ on $host}"; }
+      grants+=("$grant:$role=$(openssl x509 -in "$folder/roles/$role/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')")
+    done
   done
 
   governance_xml "$min" "$max" > "$work/governance.xml"
@@ -255,10 +277,17 @@ EOF
     "$(date -u -d "@$until_s" +%Y-%m-%dT%H:%M:%S)" "${grants[@]}" > "$work/permissions.xml"
   local doc
   for doc in governance permissions; do
-    openssl smime -sign -text -in "$work/$doc.xml" -out "$out/$doc.p7s" \
+    openssl smime -sign -text -in "$work/$doc.xml" -out "$work/$doc.p7s" \
       -signer "$ca_dir/permissions_ca.pem" -inkey "$ca_dir/permissions_ca.key"
-    cp "$work/$doc.xml" "$out/$doc.xml"  # the readable copy; the plugins read only the .p7s
   done
+  # Every folder holds the CAs and the signed documents (and readable copies of them; the
+  # plugins read only the .p7s): the permissions grant the subjects of every host.
+  for host in "${hosts[@]}"; do
+    folder=$out${host:+/$host}
+    cp "$work/identity_ca.pem" "$work/permissions_ca.pem" "$work/governance.p7s" \
+      "$work/permissions.p7s" "$work/governance.xml" "$work/permissions.xml" "$folder/"
+  done
+  [[ -n "$host_list" ]] && log "one folder per host in $out: ${hosts[*]}"
   log "wrote $out: roles $roles; valid $(date -u -d "@$from_s" '+%F %T') to $(date -u -d "@$until_s" '+%F %T') UTC, domains $min-$max"
   log "CA keys in $ca_dir: keep them off the bench machines"
 }
@@ -267,6 +296,16 @@ EOF
 check() {
   [[ $# -eq 1 ]] || die_usage "check expects the PKI folder"
   local dir=${1%/} problems=0 role file
+  if [[ ! -e "$dir/identity_ca.pem" ]] && compgen -G "$dir/*/identity_ca.pem" >/dev/null; then
+    local host_dir failed=0  # a --hosts folder: each host's folder in turn
+    for host_dir in "$dir"/*/; do
+      [[ -f "$host_dir/identity_ca.pem" ]] || continue
+      echo "== host $(basename "$host_dir")"
+      (check "${host_dir%/}") || failed=$((failed + 1))
+    done
+    (( failed == 0 )) || die "$failed host folders of $dir have problems"
+    return 0
+  fi
   for file in identity_ca.pem permissions_ca.pem governance.p7s permissions.p7s; do
     [[ -f "$dir/$file" ]] || { echo "MISSING $dir/$file"; problems=$((problems + 1)); }
   done

@@ -179,6 +179,37 @@ TEST_F(SecureDomain, RolesExchangeWhatTheirGrantsAllow) {
   EXPECT_GT(WriteAndCount(states, t::MakeManipulatorState(3), states_in, 1.0), 0);
 }
 
+// pki.sh --hosts: a folder per machine, each with keys of its own and certificates naming it;
+// the permissions grant every host's subjects, so participants of two hosts work together.
+TEST_F(SecureDomain, PerHostFoldersHoldTheirOwnKeysAndWorkTogether) {
+  const std::string hosts = *dir_ + "/hosts";
+  ASSERT_EQ(RunPki("create --out " + hosts + " --hosts bench,cluster-1", *dir_ + "/hosts.log"), 0)
+      << ReadFile(*dir_ + "/hosts.log");
+  EXPECT_EQ(RunPki("check " + hosts, *dir_ + "/hosts_check.log"), 0)
+      << ReadFile(*dir_ + "/hosts_check.log");
+  EXPECT_FALSE(fs::exists(hosts + "/roles")) << "keys outside the host folders";
+  const std::string bench_key = ReadFile(hosts + "/bench/roles/actor/key.pem");
+  ASSERT_FALSE(bench_key.empty());
+  EXPECT_NE(bench_key, ReadFile(hosts + "/cluster-1/roles/actor/key.pem"));
+  const std::string permissions = ReadFile(hosts + "/bench/permissions.xml");
+  EXPECT_EQ(permissions, ReadFile(hosts + "/cluster-1/permissions.xml"));
+  for (const char* subject : {"CN=actor,OU=bench,O=gwnav", "CN=actor,OU=cluster-1,O=gwnav",
+                              "CN=learner,OU=cluster-1,O=gwnav"}) {
+    EXPECT_NE(permissions.find("<subject_name>" + std::string(subject) + "</subject_name>"),
+              std::string::npos)
+        << subject;
+  }
+  EXPECT_NE(RunPki("create --out " + *dir_ + "/twice --hosts a,a", *dir_ + "/twice.log"), 0);
+
+  gw::dds::Participant learner(Secure("learner", "hosts/cluster-1"));
+  gw::dds::Participant actor(Secure("actor", "hosts/bench"));
+  auto weights = learner.MakeWriter<rl::PolicyWeights>();
+  auto weights_in = actor.MakeReader<rl::PolicyWeights>();
+  ASSERT_TRUE(weights_in.WaitForMatchedWriters(1, 20s));
+  weights.Write(t::MakePolicyWeights(9));
+  EXPECT_TRUE(weights_in.WaitTakeNext(10s).has_value());
+}
+
 TEST_F(SecureDomain, ParticipantWithoutCertificateMatchesNothing) {
   gw::dds::Participant learner(Secure("learner")), actor(Secure("actor"));
   gw::dds::Participant manipulator(Secure("manipulator"));
