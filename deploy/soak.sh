@@ -145,9 +145,6 @@ between() { echo $(($1 + RANDOM % ($2 - $1 + 1))); }  # a whole number in [$1, $
 next_actor_fault=$((SECONDS + $(between 20 90)))
 next_learner_kill=$((SECONDS + $(between $((learner_kill_every_s * 8 / 10)) $((learner_kill_every_s * 12 / 10)))))
 declare -A cont_at=()  # pid -> when it gets SIGCONT
-learner_kills=0
-actor_kills=0
-actor_stops=0
 fault() { echo "$((SECONDS - start_s)),$1,$2,$3,$4" >> "$faults"; log "$1 (pid $2): $3${4:+ for $4 s}"; }
 
 while (( SECONDS < deadline )); do
@@ -163,10 +160,10 @@ while (( SECONDS < deadline )); do
     p=$(pid_of "$run_dir/cluster/actor-$i.pid")
     if [[ -n "$p" && -z "${cont_at[$p]:-}" ]]; then
       if (( RANDOM % 2 )); then
-        kill -KILL "$p" 2>/dev/null && fault "actor-$i" "$p" SIGKILL "" && actor_kills=$((actor_kills + 1))
+        kill -KILL "$p" 2>/dev/null && fault "actor-$i" "$p" SIGKILL ""
       else
         d=$(between 3 30)
-        kill -STOP "$p" 2>/dev/null && fault "actor-$i" "$p" SIGSTOP "$d" && actor_stops=$((actor_stops + 1))
+        kill -STOP "$p" 2>/dev/null && fault "actor-$i" "$p" SIGSTOP "$d"
         cont_at[$p]=$((SECONDS + d))
         stopped_pids+=("$p")
       fi
@@ -176,7 +173,7 @@ while (( SECONDS < deadline )); do
   if (( SECONDS >= next_learner_kill )); then
     p=$(pid_of "$run_dir/cluster/learner.pid")
     if [[ -n "$p" ]]; then
-      kill -KILL "$p" 2>/dev/null && fault learner "$p" SIGKILL "" && learner_kills=$((learner_kills + 1))
+      kill -KILL "$p" 2>/dev/null && fault learner "$p" SIGKILL ""
     fi
     next_learner_kill=$((SECONDS + $(between $((learner_kill_every_s * 8 / 10)) $((learner_kill_every_s * 12 / 10)))))
   fi
@@ -209,7 +206,7 @@ fi
 run_dir=$(cd "$run_dir" && pwd)
 soak_dir=$run_dir/soak
 source "$soak_dir/run.txt"
-faults=$soak_dir/faults.csv
+faults=$soak_dir/faults.csv  # the one count of what was done, for a rerun of the verdict too
 actor_kills=$(grep -c ',actor-[0-9]*,[0-9]*,SIGKILL,' "$faults" || true)
 actor_stops=$(grep -c ',SIGSTOP,' "$faults" || true)
 learner_kills=$(grep -c ',learner,[0-9]*,SIGKILL,' "$faults" || true)

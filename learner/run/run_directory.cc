@@ -168,10 +168,6 @@ std::vector<EvaluationPoint> ReadEvaluations(const std::filesystem::path& run_di
 
 std::optional<checkpoint::Checkpoint> RunDirectory::ReadNewestCheckpoint() const {
   if (!resume_) return std::nullopt;
-  const auto checkpoints = ListCheckpoints(dir_);
-  if (checkpoints.empty()) {
-    throw std::runtime_error("--resume: " + dir_.string() + " holds no checkpoint");
-  }
   NewestCheckpoint newest = ReadNewestGoodCheckpoint(dir_);
   for (const std::string& refusal : newest.refusals) {
     spdlog::error("checkpoint refused: {}", refusal);
