@@ -76,6 +76,8 @@ function(gwnav_test name label)
     ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")
 endfunction()
 
+gwnav_test(child_process_test unit SOURCES support/child_process_test.cc)
+
 add_subdirectory(architecture)
 add_subdirectory(idl)
 add_subdirectory(deploy)

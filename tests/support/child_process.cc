@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -15,13 +17,91 @@
 #include <thread>
 #include <vector>
 
+extern char** environ;
+
 namespace gw::testing {
 
+namespace {
+
+// Every process a ChildProcess starts, and everything it starts in turn, inherits this variable
+// with a value unique to that ChildProcess: what a script started in the background (and
+// setsid, a double fork or a new process group cannot hide) is found by it, in
+// /proc/PID/environ, and killed with the script.
+constexpr std::string_view kTagVariable = "GWNAV_TEST_CHILD";
+
+std::string NewTag() {
+  static std::atomic<int> serial{0};
+  return std::to_string(::getpid()) + "." + std::to_string(serial++);
+}
+
+// Pids of the processes whose environment holds kTagVariable=tag.
+std::vector<pid_t> TaggedProcesses(const std::string& tag) {
+  const std::string entry = std::string(kTagVariable) + "=" + tag;
+  std::vector<pid_t> pids;
+  std::error_code error;
+  for (const auto& dir : std::filesystem::directory_iterator("/proc", error)) {
+    const std::string name = dir.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string environment = ReadFile(dir.path().string() + "/environ");
+    // Entries are NUL-terminated: match a whole one.
+    for (size_t at = 0; at < environment.size();) {
+      const size_t end = environment.find('\0', at);
+      const size_t length = (end == std::string::npos ? environment.size() : end) - at;
+      if (std::string_view(environment).substr(at, length) == entry) {
+        pids.push_back(static_cast<pid_t>(std::stol(name)));
+        break;
+      }
+      if (end == std::string::npos) break;
+      at = end + 1;
+    }
+  }
+  return pids;
+}
+
+// SIGKILLs every process with the tag until none is left (bounded: a process forked between
+// two scans is found by the next one), and reaps those that are this process's children.
+void KillTagged(const std::string& tag) {
+  for (int round = 0; round < 200; ++round) {
+    const std::vector<pid_t> pids = TaggedProcesses(tag);
+    if (pids.empty()) return;
+    for (const pid_t pid : pids) ::kill(pid, SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (const pid_t pid : pids) ::waitpid(pid, nullptr, WNOHANG);  // only ours; others: ECHILD
+  }
+}
+
+// The test process adopts what its children leave behind (PR_SET_CHILD_SUBREAPER), so an
+// orphan of a killed script becomes its child, and KillTagged reaps it instead of leaving a
+// zombie to a container's init that may never wait for it.
+void BecomeSubreaper() {
+  static const bool done = [] {
+    ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+    return true;
+  }();
+  (void)done;
+}
+
+}  // namespace
+
 ChildProcess::ChildProcess(std::vector<std::string> argv, std::string output_path)
-    : output_path_(std::move(output_path)) {
+    : tag_(NewTag()), output_path_(std::move(output_path)) {
+  BecomeSubreaper();
   std::vector<char*> args;
   for (auto& arg : argv) args.push_back(arg.data());
   args.push_back(nullptr);
+  // The child's environment is built here, not after fork: between fork and exec a child of a
+  // threaded process may call only async-signal-safe functions, which setenv is not.
+  std::vector<std::string> environment;
+  for (char** entry = environ; *entry; ++entry) {
+    if (std::string_view(*entry).substr(0, kTagVariable.size() + 1) !=
+        std::string(kTagVariable) + "=") {
+      environment.emplace_back(*entry);
+    }
+  }
+  environment.push_back(std::string(kTagVariable) + "=" + tag_);
+  std::vector<char*> envp;
+  for (auto& entry : environment) envp.push_back(entry.data());
+  envp.push_back(nullptr);
   const int fd = ::open(output_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot create " + output_path_);
   const pid_t test_pid = ::getpid();
@@ -38,7 +118,7 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::string output_pat
     if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
-    ::execv(args[0], args.data());
+    ::execve(args[0], args.data(), envp.data());
     _exit(127);
   }
   ::close(fd);
@@ -50,6 +130,8 @@ ChildProcess::~ChildProcess() {
     int status = 0;
     ::waitpid(pid_, &status, 0);
   }
+  // Whatever it started and left running (a script's background processes) goes with it.
+  if (pid_ > 0) KillTagged(tag_);
 }
 
 void ChildProcess::Signal(int signal_number) const {

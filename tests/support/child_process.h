@@ -1,7 +1,10 @@
 // A child process for multi-process tests and benchmarks: started with fork + exec, its stdin
 // /dev/null, its stdout and stderr written to a file, always ended (SIGKILL by recorded pid, then
-// reaped) when the object goes away, and killed by the kernel (PR_SET_PDEATHSIG) if the test
-// process dies without getting that far, so no test leaves a process behind.
+// reaped) when the object goes away, together with every process it started that still runs
+// (a script's background processes, found by an environment tag they inherit), and killed by
+// the kernel (PR_SET_PDEATHSIG) if the test process dies without getting that far, so no test
+// leaves a process behind. (A script's children that outlive a test process killed outright
+// are not covered: only its direct child gets the death signal.)
 #pragma once
 
 #include <sys/types.h>
@@ -31,6 +34,7 @@ class ChildProcess {
   std::string Output() const;
 
  private:
+  std::string tag_;  // value of GWNAV_TEST_CHILD in its environment and its descendants'
   pid_t pid_ = -1;
   std::optional<int> exit_code_;
   std::string output_path_;
