@@ -125,20 +125,38 @@ std::string ResolveProfilesFile() {
 
 namespace detail {
 
+std::string GuidPrefixString(const frtps::rtps::GuidPrefix_t& prefix) {
+  std::ostringstream text;
+  text << prefix;
+  return text.str();
+}
+
+// Endpoint discovery data (ReaderProxyData, WriterProxyData) as a DiscoveredEndpoint.
+template <class ProxyData>
+DiscoveredEndpoint EndpointFrom(const ProxyData& data, bool writer) {
+  DiscoveredEndpoint endpoint;
+  endpoint.participant_guid_prefix = GuidPrefixString(data.guid().guidPrefix);
+  endpoint.topic_name = data.topicName().to_string();
+  endpoint.type_name = data.typeName().to_string();
+  endpoint.writer = writer;
+  endpoint.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
+  endpoint.transient_local = data.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
+  return endpoint;
+}
+
 class DiscoveryListener : public fdds::DomainParticipantListener {
  public:
   void on_participant_discovery(fdds::DomainParticipant* /*self*/,
                                 frtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = frtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
-    std::ostringstream guid;
-    guid << info.info.m_guid.guidPrefix;
+    const std::string guid = GuidPrefixString(info.info.m_guid.guidPrefix);
     {
       std::lock_guard lock(mutex_);
       if (info.status == Status::DISCOVERED_PARTICIPANT ||
           info.status == Status::CHANGED_QOS_PARTICIPANT) {
         DiscoveredParticipant peer;
         peer.name = info.info.m_participantName.to_string();
-        peer.guid_prefix = guid.str();
+        peer.guid_prefix = guid;
         for (const auto* list : {&info.info.metatraffic_locators, &info.info.default_locators}) {
           for (const auto& locator : list->unicast) {
             peer.unicast_locators.push_back(ToString(locator));
@@ -147,12 +165,38 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
             peer.multicast_locators.push_back(ToString(locator));
           }
         }
-        peers_[peer.guid_prefix] = std::move(peer);
+        for (const auto& property : info.info.m_properties) {
+          if (property.first() == kHostProperty) peer.host = property.second();
+          if (property.first() == kPidProperty) {
+            peer.pid = std::strtoll(property.second().c_str(), nullptr, 10);
+          }
+        }
+        peers_[guid] = std::move(peer);
       } else {
-        peers_.erase(guid.str());
+        peers_.erase(guid);
+        endpoints_.erase(guid);
       }
     }
     cv_.notify_all();
+  }
+  void on_subscriber_discovery(fdds::DomainParticipant* /*self*/,
+                               frtps::rtps::ReaderDiscoveryInfo&& info) override {
+    using Status = frtps::rtps::ReaderDiscoveryInfo::DISCOVERY_STATUS;
+    Update(info.info.guid(), EndpointFrom(info.info, false), info.status != Status::REMOVED_READER);
+  }
+  void on_publisher_discovery(fdds::DomainParticipant* /*self*/,
+                              frtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Status = frtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    Update(info.info.guid(), EndpointFrom(info.info, true), info.status != Status::REMOVED_WRITER);
+  }
+
+  std::vector<DiscoveredEndpoint> Endpoints() const {
+    std::lock_guard lock(mutex_);
+    std::vector<DiscoveredEndpoint> out;
+    for (const auto& [participant, endpoints] : endpoints_) {
+      for (const auto& [guid, endpoint] : endpoints) out.push_back(endpoint);
+    }
+    return out;
   }
 
   std::vector<DiscoveredParticipant> Peers() const {
@@ -171,9 +215,23 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
   }
 
  private:
+  void Update(const frtps::rtps::GUID_t& guid, DiscoveredEndpoint endpoint, bool alive) {
+    std::ostringstream key;
+    key << guid;
+    std::lock_guard lock(mutex_);
+    if (alive) {
+      endpoints_[endpoint.participant_guid_prefix][key.str()] = std::move(endpoint);
+    } else if (auto it = endpoints_.find(endpoint.participant_guid_prefix);
+               it != endpoints_.end()) {
+      it->second.erase(key.str());
+    }
+  }
+
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, DiscoveredParticipant> peers_;
+  // participant guid prefix -> endpoint guid -> endpoint
+  std::map<std::string, std::map<std::string, DiscoveredEndpoint>> endpoints_;
 };
 
 struct ParticipantCore {
@@ -423,6 +481,12 @@ Participant::Participant(const ParticipantOptions& options) {
                    " (expected a <participant profile_name=...>, e.g. loopback or local)");
   }
   if (!options.name.empty()) qos.name(options.name);
+  // Who is behind this participant, for monitors (propagated: sent in discovery).
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  qos.properties().properties().emplace_back(std::string(kHostProperty), host, true);
+  qos.properties().properties().emplace_back(std::string(kPidProperty), std::to_string(::getpid()),
+                                             true);
   const bool secure = ApplySecurity(options, &qos);
 
   auto core = std::make_shared<detail::ParticipantCore>();
@@ -536,6 +600,9 @@ std::vector<DiscoveredParticipant> Participant::DiscoveredParticipants() const {
   return core_->discovery.Peers();
 }
 size_t Participant::DiscoveredCount() const { return core_->discovery.Count(); }
+std::vector<DiscoveredEndpoint> Participant::DiscoveredEndpoints() const {
+  return core_->discovery.Endpoints();
+}
 bool Participant::WaitForDiscovered(size_t count, std::chrono::milliseconds timeout) const {
   return core_->discovery.WaitFor(count, timeout);
 }

@@ -82,13 +82,31 @@ struct TransportSummary {
   std::vector<std::string> initial_peers;
 };
 
-// Another participant seen through discovery, with the locators it announced.
+// Another participant seen through discovery, with the locators it announced and the process
+// behind it: every gwnav participant announces its host name and pid (discovery properties
+// "gwnav.host" and "gwnav.pid"); a foreign one has an empty host and pid 0.
 struct DiscoveredParticipant {
   std::string name;
   std::string guid_prefix;
   std::vector<std::string> unicast_locators;    // "UDPv4:[127.0.0.1]:7411", metatraffic + user
   std::vector<std::string> multicast_locators;  // must stay empty under loopback profiles
+  std::string host;
+  int64_t pid = 0;
 };
+
+// A writer or reader of another participant, seen through endpoint discovery.
+struct DiscoveredEndpoint {
+  std::string participant_guid_prefix;  // DiscoveredParticipant::guid_prefix of its owner
+  std::string topic_name;
+  std::string type_name;  // the versioned DDS type name, e.g. "gw::rl::v2::EpisodeChunk"
+  bool writer = false;    // else a reader
+  bool reliable = false;
+  bool transient_local = false;
+};
+
+// The discovery properties a gwnav participant announces about its process.
+inline constexpr std::string_view kHostProperty = "gwnav.host";
+inline constexpr std::string_view kPidProperty = "gwnav.pid";
 
 class Participant {
  public:
@@ -125,6 +143,8 @@ class Participant {
   // Remote participants currently alive (discovered and not yet removed or dropped).
   std::vector<DiscoveredParticipant> DiscoveredParticipants() const;
   size_t DiscoveredCount() const;
+  // Writers and readers of the remote participants alive now, in discovery order per owner.
+  std::vector<DiscoveredEndpoint> DiscoveredEndpoints() const;
   // Blocks until at least `count` remote participants are alive; false on timeout.
   bool WaitForDiscovered(size_t count, std::chrono::milliseconds timeout) const;
 

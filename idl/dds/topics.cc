@@ -17,12 +17,17 @@ eprosima::fastdds::dds::TopicDataType* Make() {
 }  // namespace
 
 // Module is the versioned module, e.g. rl::v2.
-#define GW_TOPIC(Module, Type, topic, writer, reader, keyed)                        \
-  template <>                                                                       \
-  const TopicDescriptor& TopicFor<::gw::Module::Type>() {                           \
-    static const TopicDescriptor descriptor{topic, writer, reader, keyed,           \
-                                            &Make<::gw::Module::Type##PubSubType>}; \
-    return descriptor;                                                              \
+#define GW_TOPIC(Module, Type, topic, writer, reader, keyed)                           \
+  template <>                                                                          \
+  const TopicDescriptor& TopicFor<::gw::Module::Type>() {                              \
+    static const TopicDescriptor descriptor{topic, writer, reader, keyed,              \
+                                            &Make<::gw::Module::Type##PubSubType>};    \
+    return descriptor;                                                                 \
+  }                                                                                    \
+  template <>                                                                          \
+  uint32_t SerializedSize<::gw::Module::Type>(const ::gw::Module::Type& sample) {      \
+    static ::gw::Module::Type##PubSubType type; /* stateless for sizes */              \
+    return type.getSerializedSizeProvider(const_cast<::gw::Module::Type*>(&sample))(); \
   }
 
 GW_TOPIC(rl::v2, EpisodeChunk, "gw/rl/EpisodeChunk", "episode_chunk_writer", "episode_chunk_reader",

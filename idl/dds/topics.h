@@ -6,6 +6,7 @@
 // created, never silently falls back to default QoS.
 #pragma once
 
+#include <cstdint>
 #include <string_view>
 
 namespace eprosima::fastdds::dds {
@@ -27,6 +28,11 @@ struct TopicDescriptor {
 // Specialised in topics.cc for every wire type; using any other type fails at link time.
 template <class T>
 const TopicDescriptor& TopicFor();
+
+// A sample's CDR-serialised size in bytes with its encapsulation header: what it weighs on the
+// wire before RTPS headers and fragmentation (for bandwidth figures). Specialised like TopicFor.
+template <class T>
+uint32_t SerializedSize(const T& sample);
 
 // EpisodeChunks of testbench episodes (gw-testbench --stream-to-learner): the EpisodeChunk type
 // and profiles on a topic of their own, so a learner keeps bench experience apart from the

@@ -420,9 +420,17 @@
     </data_reader>
 
     <!-- ===== Monitors: best effort and volatile, so they are compatible with every writer
-         above and never hold a reliable writer back. ===== -->
+         above and never hold a reliable writer back. Room for 1024 instances, as the
+         ActorStatus reader (the default 10 would refuse the eleventh actor's heartbeats). ===== -->
     <data_reader profile_name="monitor_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>16384</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
