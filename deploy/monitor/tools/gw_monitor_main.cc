@@ -5,6 +5,7 @@
 //   gw-monitor hz TOPIC [--window N]       rate: average, min, max, std dev of the periods
 //   gw-monitor bw TOPIC [--window N]       bytes/s, message size mean / min / max
 //   gw-monitor status [--once]             every process: role, id, state, heartbeat age, ...
+//   gw-monitor serve [--run-dir D] [--port 8765] [--bind 127.0.0.1]   the live web dashboard
 //
 // TOPIC is a full name (gw/rl/PolicyWeights) or its last part (PolicyWeights). Every reader is
 // best effort, so a monitor never slows a writer. Common flags: --domain, --transport,
@@ -14,12 +15,15 @@
 #include <iostream>
 #include <string>
 
+#include "deploy/monitor/dashboard/serve_verb.h"
 #include "deploy/monitor/monitor_verbs.h"
 #include "deploy/monitor/topic_catalog.h"
 #include "deploy/runtime/command_line.h"
 #include "deploy/runtime/logging.h"
+#include "deploy/runtime/process_config.h"
 #include "deploy/runtime/run_main.h"
 #include "deploy/runtime/shutdown_signal.h"
+#include "idl/config/config_loader.h"
 #include "idl/dds/participant.h"
 
 namespace {
@@ -73,6 +77,15 @@ int main(int argc, char** argv) {
   status.AddFlag("discovery-s", "S", "with --once: time to gather heartbeats", "3");
   status.AddFlag("period-s", "S", "redraw period", "1");
 
+  auto& serve = cli.AddSubcommand("serve", "Serves the live web dashboard.");
+  serve.AddFlag("run-dir", "D", "the training run whose history the page starts with");
+  serve.AddFlag("port", "PORT", "TCP port (0: any free one, printed)", "8765");
+  serve.AddFlag("bind", "ADDRESS",
+                "address to listen on; anything but 127.0.0.1 lets other machines read the page",
+                "127.0.0.1");
+  serve.AddFlag("tracker-config", "F", "the tracker's config, to place the wire on a frame",
+                gw::deploy::DefaultConfigPath("tracker"));
+
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-monitor", -1, cli.Get("log-level"));
     gw::deploy::ShutdownSignal::Install();
@@ -104,6 +117,24 @@ int main(int argc, char** argv) {
       topic = &TopicArgument(cli.subcommand(), command);
     }
 
+    // The dashboard's inputs are checked before the domain is joined: a bad run directory or
+    // tracker config starts nothing.
+    gw::monitor::ServeOptions serve_options;
+    if (cli.subcommand() == "serve") {
+      serve_options.run_dir = command.Get("run-dir");
+      if (!serve_options.run_dir.empty()) {
+        serve_options.history = gw::monitor::LoadRunHistory(serve_options.run_dir);
+      }
+      gw::config::LoadConfigFile(command.Get("tracker-config"), &serve_options.tracker);
+      serve_options.dashboard.port = static_cast<int>(command.GetInt("port", 0, 65535));
+      serve_options.dashboard.bind = command.Get("bind");
+      serve_options.duration_s = options.duration_s;
+      if (serve_options.dashboard.bind != "127.0.0.1") {
+        std::cerr << "gw-monitor: serving on " << serve_options.dashboard.bind
+                  << ": anyone who reaches this address and port can read the dashboard\n";
+      }
+    }
+
     gw::dds::ParticipantOptions po;
     po.domain_id = static_cast<uint32_t>(cli.GetInt("domain", 0, gw::dds::kMaxDomainId));
     po.profile = cli.Get("transport");
@@ -114,6 +145,9 @@ int main(int argc, char** argv) {
     if (cli.subcommand() == "list") return gw::monitor::ListVerb(participant, options, std::cout);
     if (cli.subcommand() == "echo") {
       return gw::monitor::EchoVerb(participant, *topic, options, std::cout);
+    }
+    if (cli.subcommand() == "serve") {
+      return gw::monitor::ServeVerb(participant, serve_options, std::cout);
     }
     if (cli.subcommand() == "hz")
       return gw::monitor::HzVerb(participant, *topic, options, std::cout);
