@@ -186,7 +186,8 @@ int StatusVerb(gw::dds::Participant& participant, const VerbOptions& options, st
   auto stats = participant.MakeReader<rl::TrainingStats>(profile);
   auto manipulator = participant.MakeReader<tb::ManipulatorState>(profile);
   auto tracking = participant.MakeReader<tb::TrackingPoints>(profile);
-  auto commands = participant.MakeReader<tb::ManipulatorCommand>(profile);
+  auto commands =
+      participant.MakeReader<tb::ManipulatorCommand>(MonitorProfileFor<tb::ManipulatorCommand>());
   auto frames = participant.MakeReader<tb::FluoroFrame>(profile);
   ProcessTable table;
   auto drain = [&](auto& reader) {

@@ -17,7 +17,7 @@ template <class T>
 class TypedTap : public TopicTap {
  public:
   TypedTap(gw::dds::Participant& participant, std::string_view topic_name)
-      : reader_(participant.MakeReaderOnTopic<T>(topic_name, gw::dds::kMonitorReaderProfile)) {}
+      : reader_(participant.MakeReaderOnTopic<T>(topic_name, MonitorProfileFor<T>())) {}
 
   bool Next(std::chrono::milliseconds timeout, TapSample* out) override {
     const auto deadline = std::chrono::steady_clock::now() + timeout;

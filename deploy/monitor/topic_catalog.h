@@ -1,8 +1,9 @@
 // The topics a monitor knows how to read: every row of the topic table (idl/dds/topics.cc) plus
 // the bench's EpisodeChunk topic, each with its wire type, and a tap that reads it.
 //
-// A tap is a best-effort, volatile reader (the "monitor_reader" profile): it matches every
-// writer's QoS and never holds a reliable writer back, at the price of missing samples a busy
+// A tap is a best-effort, volatile reader (the "monitor_reader" profile; for ManipulatorCommand,
+// whose writers own it exclusively, "monitor_exclusive_reader"): it matches every writer's QoS
+// and never holds a reliable writer back, at the price of missing samples a busy
 // writer sends faster than the monitor takes them, and of seeing no history (a late joiner gets
 // the next sample, not the last). Each sample comes out as its fields (sample_fields.h), its
 // serialised size and when it arrived.
@@ -13,9 +14,11 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "deploy/monitor/sample_fields.h"
+#include "idl/dds/topics.h"
 
 namespace gw::dds {
 class Participant;
@@ -44,6 +47,16 @@ struct TopicEntry {
   std::unique_ptr<TopicTap> (*open)(gw::dds::Participant& participant, std::string_view topic_name);
   std::vector<std::string> (*field_names)();  // FieldsOf()'s names, in order
 };
+
+// The monitor's reader profile for topic T (idl/wire/qos_profiles.xml).
+template <class T>
+std::string_view MonitorProfileFor() {
+  if constexpr (std::is_same_v<T, gw::tb::v2::ManipulatorCommand>) {
+    return "monitor_exclusive_reader";
+  } else {
+    return gw::dds::kMonitorReaderProfile;
+  }
+}
 
 // Every known topic, in the order of the topic table.
 const std::vector<TopicEntry>& KnownTopics();

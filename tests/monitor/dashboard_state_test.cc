@@ -112,3 +112,21 @@ TEST(DashboardState, TheFrameIsAPngWithTheTrackedWireOnIt) {
   state.Observe(frame);
   EXPECT_FALSE(state.FramePng());
 }
+
+TEST(DashboardState, AReloadedHistoryTakesOverWhatLiveStatsAddedAndKeepsWhatIsNewer) {
+  m::DashboardState state(History(), "/runs/x", 42, Tracker());
+  state.Observe(Stats(11, 2, 0.75f), 101);
+  state.Observe(Stats(12, 2, 0.75f), 102);
+  // The files now hold the point at 11 s, with its training success, and round 2.
+  m::RunHistory newer = History();
+  m::MetricsPoint point;
+  point.wall_s = 11;
+  point.train_success = 0.4;
+  newer.metrics.push_back(point);
+  newer.evaluations.push_back({2, 1000, 11, 0.75});
+  state.Reload(newer);
+  const std::string json = state.Json(103);
+  EXPECT_NE(json.find(R"("wall_s":[10,11,12])"), std::string::npos) << json;
+  EXPECT_NE(json.find(R"("train_success":[null,0.4,null])"), std::string::npos) << json;
+  EXPECT_EQ(json.find(R"("round":2,)"), json.rfind(R"("round":2,)")) << "round 2 twice: " << json;
+}

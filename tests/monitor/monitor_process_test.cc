@@ -139,6 +139,25 @@ TEST_F(MonitorProcess, EchoPrintsFieldsOneFieldOrCsv) {
   EXPECT_NE(lines[1].find(",true,"), std::string::npos) << "crc_ok: " << lines[1];
 }
 
+// ManipulatorCommand's writers own it exclusively: a monitor's reader must too, or it would
+// match none of them.
+TEST_F(MonitorProcess, EchoReadsTheExclusivelyOwnedCommands) {
+  gw::dds::Participant participant(t::TestParticipantOptions("testbench"));
+  auto commands = participant.MakeWriter<gw::tb::v2::ManipulatorCommand>();
+  t::ChildProcess monitor(
+      {t::Executable("gw-monitor"), "echo", "ManipulatorCommand", "--once", "--field", "source",
+       "--duration-s", "30", "--domain", std::to_string(t::TestDomain())},
+      dir_ + "/commands.log");
+  for (int i = 0; i < 300 && !monitor.WaitExit(0ms); ++i) {
+    gw::tb::v2::ManipulatorCommand command = t::MakeManipulatorCommand(static_cast<uint64_t>(i));
+    command.source("policy");
+    commands.Write(command);
+    std::this_thread::sleep_for(100ms);
+  }
+  EXPECT_EQ(monitor.WaitExit(5s), std::optional<int>(0)) << monitor.Output();
+  EXPECT_EQ(monitor.Output(), "policy\n");
+}
+
 TEST_F(MonitorProcess, EchoOnceWithoutAWriterSaysSoAndFails) {
   const std::string out = Monitor({"echo", "ManipulatorState", "--once", "--duration-s", "1"}, 1);
   EXPECT_NE(out.find("no sample on gw/tb/ManipulatorState within 1.0 s (0 writer(s) matched)"),

@@ -22,33 +22,48 @@ std::string OutcomeWord(rl::EpisodeOutcome outcome) {
   return word;
 }
 
-DashboardState::DashboardState(RunHistory history, std::string run_dir, uint32_t domain,
-                               gw::config::TrackerConfig tracker)
-    : run_dir_(std::move(run_dir)),
-      domain_(domain),
-      tracker_(std::move(tracker)),
-      evaluations_(std::move(history.evaluations)),
-      table1_(std::move(history.table1)) {
-  for (const MetricsPoint& point : history.metrics) AddMetrics(point);
+namespace {
+
+// Thins the older half of `points` once it holds more than `max_points`: the recent past keeps
+// its resolution.
+void Thin(std::vector<MetricsPoint>* points, size_t max_points) {
+  if (points->size() <= max_points) return;
+  std::vector<MetricsPoint> thinned;
+  const size_t half = points->size() / 2;
+  for (size_t i = 0; i < half; i += 2) thinned.push_back((*points)[i]);
+  thinned.insert(thinned.end(), points->begin() + static_cast<std::ptrdiff_t>(half), points->end());
+  *points = std::move(thinned);
 }
 
-void DashboardState::AddMetrics(const MetricsPoint& point) {
-  metrics_.push_back(point);
-  if (metrics_.size() <= kMaxPoints) return;
-  // Thin the older half: the recent past keeps its resolution.
-  std::vector<MetricsPoint> thinned;
-  const size_t half = metrics_.size() / 2;
-  for (size_t i = 0; i < half; i += 2) thinned.push_back(metrics_[i]);
-  thinned.insert(thinned.end(), metrics_.begin() + static_cast<std::ptrdiff_t>(half),
-                 metrics_.end());
-  metrics_ = std::move(thinned);
+}  // namespace
+
+DashboardState::DashboardState(RunHistory history, std::string run_dir, uint32_t domain,
+                               gw::config::TrackerConfig tracker)
+    : run_dir_(std::move(run_dir)), domain_(domain), tracker_(std::move(tracker)) {
+  Reload(std::move(history));
+}
+
+void DashboardState::Reload(RunHistory history) {
+  std::lock_guard lock(mutex_);
+  file_metrics_ = std::move(history.metrics);
+  while (file_metrics_.size() > kMaxPoints) Thin(&file_metrics_, kMaxPoints);
+  file_evaluations_ = std::move(history.evaluations);
+  if (!table1_live_) table1_ = std::move(history.table1);
+  // Live points the files now hold are theirs.
+  const double file_wall_s = file_metrics_.empty() ? -1 : file_metrics_.back().wall_s;
+  std::erase_if(live_metrics_, [&](const MetricsPoint& p) { return p.wall_s <= file_wall_s; });
+  const int64_t file_round = file_evaluations_.empty() ? 0 : file_evaluations_.back().round;
+  std::erase_if(live_evaluations_, [&](const EvaluationPoint& e) { return e.round <= file_round; });
 }
 
 void DashboardState::Observe(const rl::TrainingStats& stats, double now_s) {
   std::lock_guard lock(mutex_);
   stats_ = stats;
   stats_seen_s_ = now_s;
-  if (metrics_.empty() || stats.wall_time_s() > metrics_.back().wall_s) {
+  const double last_wall_s = !live_metrics_.empty()   ? live_metrics_.back().wall_s
+                             : !file_metrics_.empty() ? file_metrics_.back().wall_s
+                                                      : -1;
+  if (stats.wall_time_s() > last_wall_s) {
     MetricsPoint point;
     point.wall_s = stats.wall_time_s();
     point.env_steps = static_cast<double>(stats.env_steps());
@@ -60,12 +75,15 @@ void DashboardState::Observe(const rl::TrainingStats& stats, double now_s) {
     point.q_mean = stats.q_mean();
     point.updates = static_cast<double>(stats.updates());
     point.policy_version = static_cast<double>(stats.policy_version());
-    AddMetrics(point);
+    live_metrics_.push_back(point);
+    Thin(&live_metrics_, kMaxPoints);
   }
   const int64_t round = static_cast<int64_t>(stats.eval_round());
-  if (round > 0 && stats.success_rate() >= 0 &&
-      (evaluations_.empty() || round > evaluations_.back().round)) {
-    evaluations_.push_back(
+  const int64_t last_round = !live_evaluations_.empty()   ? live_evaluations_.back().round
+                             : !file_evaluations_.empty() ? file_evaluations_.back().round
+                                                          : 0;
+  if (round > last_round && stats.success_rate() >= 0) {
+    live_evaluations_.push_back(
         {round, static_cast<double>(stats.env_steps()), stats.wall_time_s(), stats.success_rate()});
   }
 }
@@ -168,21 +186,24 @@ std::string DashboardState::Json(double now_s) const {
   } else {
     json.Null();
   }
+  std::vector<MetricsPoint> metrics = file_metrics_;
+  metrics.insert(metrics.end(), live_metrics_.begin(), live_metrics_.end());
+  std::vector<EvaluationPoint> evaluations = file_evaluations_;
+  evaluations.insert(evaluations.end(), live_evaluations_.begin(), live_evaluations_.end());
   json.Key("metrics").BeginObject();
-  Series(json, "wall_s", metrics_, [](const MetricsPoint& p) { return p.wall_s; });
-  Series(json, "env_steps", metrics_, [](const MetricsPoint& p) { return p.env_steps; });
-  Series(json, "env_steps_per_s", metrics_,
-         [](const MetricsPoint& p) { return p.env_steps_per_s; });
-  Series(json, "updates_per_s", metrics_, [](const MetricsPoint& p) { return p.updates_per_s; });
-  Series(json, "replay_transitions", metrics_,
+  Series(json, "wall_s", metrics, [](const MetricsPoint& p) { return p.wall_s; });
+  Series(json, "env_steps", metrics, [](const MetricsPoint& p) { return p.env_steps; });
+  Series(json, "env_steps_per_s", metrics, [](const MetricsPoint& p) { return p.env_steps_per_s; });
+  Series(json, "updates_per_s", metrics, [](const MetricsPoint& p) { return p.updates_per_s; });
+  Series(json, "replay_transitions", metrics,
          [](const MetricsPoint& p) { return p.replay_transitions; });
-  Series(json, "critic_loss", metrics_, [](const MetricsPoint& p) { return p.critic_loss; });
-  Series(json, "actor_loss", metrics_, [](const MetricsPoint& p) { return p.actor_loss; });
-  Series(json, "q_mean", metrics_, [](const MetricsPoint& p) { return p.q_mean; });
-  Series(json, "train_success", metrics_, [](const MetricsPoint& p) { return p.train_success; });
+  Series(json, "critic_loss", metrics, [](const MetricsPoint& p) { return p.critic_loss; });
+  Series(json, "actor_loss", metrics, [](const MetricsPoint& p) { return p.actor_loss; });
+  Series(json, "q_mean", metrics, [](const MetricsPoint& p) { return p.q_mean; });
+  Series(json, "train_success", metrics, [](const MetricsPoint& p) { return p.train_success; });
   json.EndObject();
   json.Key("evaluations").BeginArray();
-  for (const EvaluationPoint& e : evaluations_) {
+  for (const EvaluationPoint& e : evaluations) {
     json.BeginObject();
     json.Key("round").Integer(e.round);
     json.Key("env_steps").Number(e.env_steps);
@@ -270,6 +291,10 @@ std::optional<std::string> DashboardState::FramePng() {
   } else {
     gray = oriented;
   }
+  // A detector frame can be 1024 or more pixels wide: the page shows it smaller, and a PNG of
+  // a quarter of the pixels encodes four times faster.
+  const double scale = std::min(1.0, static_cast<double>(kMaxFrameWidth) / gray.cols);
+  if (scale < 1.0) cv::resize(gray, gray, cv::Size(), scale, scale, cv::INTER_AREA);
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
   if (points_ && points_->tip_valid() && points_->points_image_mm().size() >= 2) {
     const gw::tracker::ImagePlane plane(tracker_);
@@ -277,7 +302,7 @@ std::optional<std::string> DashboardState::FramePng() {
     const auto& mm = points_->points_image_mm();
     for (size_t i = 0; i + 1 < mm.size(); i += 2) {
       const auto px = plane.ToPixel({mm[i], mm[i + 1]});
-      wire.emplace_back(static_cast<int>(px.x()), static_cast<int>(px.y()));
+      wire.emplace_back(static_cast<int>(px.x() * scale), static_cast<int>(px.y() * scale));
     }
     cv::polylines(bgr, wire, false, cv::Scalar(0, 200, 255), 2, cv::LINE_AA);
     cv::circle(bgr, wire.front(), 6, cv::Scalar(0, 0, 255), 2, cv::LINE_AA);

@@ -2,12 +2,14 @@
 // served as one JSON document (/api/state) and the newest fluoroscopy frame as a PNG
 // (/api/frame.png).
 //
-// The history (run_history.h) is loaded once; live samples extend it: TrainingStats adds a
-// metrics point per new wall time and an evaluation point per finished round (its eval_round
-// and success_rate), EvalResult fills Table 1 of the newest round it names, the process table
-// comes from the monitor's ProcessTable, and FluoroFrame, TrackingPoints and ManipulatorState
-// are the testbench panel. Series keep at most kMaxPoints points: past that, every other point
-// of the older half is dropped, so a day-long run still draws in a browser.
+// The history (run_history.h) is loaded at start and again whenever the caller reloads it (the
+// run directory has what TrainingStats lacks, the training success); live samples extend it:
+// TrainingStats adds a metrics point per wall time newer than the history's last and an
+// evaluation point per round newer than the history's last (its eval_round and success_rate),
+// EvalResult fills Table 1 of the newest round it names, the process table comes from the
+// monitor's ProcessTable, and FluoroFrame, TrackingPoints and ManipulatorState are the
+// testbench panel. Series keep at most kMaxPoints points: past that, every other point of the
+// older half is dropped, so a day-long run still draws in a browser.
 // Thread-safety: every method may be called from any thread (one mutex); the DDS loop writes,
 // the HTTP threads read.
 #pragma once
@@ -35,6 +37,8 @@ class DashboardState {
   DashboardState(RunHistory history, std::string run_dir, uint32_t domain,
                  gw::config::TrackerConfig tracker);
 
+  // The run directory's history again (newer rows since the last load).
+  void Reload(RunHistory history);
   void Observe(const gw::rl::v2::TrainingStats& stats, double now_s);
   void Observe(const gw::rl::v2::EvalResult& result);
   void Observe(gw::tb::v2::FluoroFrame frame);
@@ -45,19 +49,18 @@ class DashboardState {
   // The whole state as JSON (see docs in the page's dashboard.js for the fields), at `now_s` on
   // the clock Observe() was given.
   std::string Json(double now_s) const;
-  // The newest frame with the tracked wire drawn on it, PNG-encoded; nullopt before the first
-  // frame. Encoded once per frame.
+  // The newest frame with the tracked wire drawn on it, PNG-encoded, at most kMaxFrameWidth
+  // pixels wide; nullopt before the first frame. Encoded once per frame.
+  static constexpr int kMaxFrameWidth = 640;
   std::optional<std::string> FramePng();
 
  private:
-  void AddMetrics(const MetricsPoint& point);
-
   mutable std::mutex mutex_;
   std::string run_dir_;
   uint32_t domain_;
   gw::config::TrackerConfig tracker_;
-  std::vector<MetricsPoint> metrics_;
-  std::vector<EvaluationPoint> evaluations_;
+  std::vector<MetricsPoint> file_metrics_, live_metrics_;
+  std::vector<EvaluationPoint> file_evaluations_, live_evaluations_;
   Table1 table1_;
   bool table1_live_ = false;
   std::optional<gw::rl::v2::TrainingStats> stats_;

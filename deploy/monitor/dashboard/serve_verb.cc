@@ -1,10 +1,13 @@
 #include "deploy/monitor/dashboard/serve_verb.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <ostream>
 #include <thread>
 
 #include "deploy/monitor/dashboard/dashboard_state.h"
+#include "deploy/monitor/topic_catalog.h"
 #include "deploy/runtime/shutdown_signal.h"
 #include "idl/dds/participant.h"
 
@@ -40,13 +43,16 @@ int ServeVerb(gw::dds::Participant& participant, const ServeOptions& options, st
   auto frames = participant.MakeReader<tb::FluoroFrame>(profile);
   auto points = participant.MakeReader<tb::TrackingPoints>(profile);
   auto manipulator = participant.MakeReader<tb::ManipulatorState>(profile);
-  auto commands = participant.MakeReader<tb::ManipulatorCommand>(profile);
+  auto commands =
+      participant.MakeReader<tb::ManipulatorCommand>(MonitorProfileFor<tb::ManipulatorCommand>());
   ProcessTable processes;
   const auto end = options.duration_s > 0
                        ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                             std::chrono::duration<double>(options.duration_s))
                        : Clock::time_point::max();
   auto next_table = Clock::now();
+  auto next_reload = Clock::now() + std::chrono::seconds(5);
+  bool reload_failed = false;
   while (!gw::deploy::ShutdownSignal::Requested() && Clock::now() < end) {
     const double now = SteadySeconds();
     while (auto s = stats.TakeNext()) {
@@ -70,6 +76,18 @@ int ServeVerb(gw::dds::Participant& participant, const ServeOptions& options, st
       state.Observe(*m);
     }
     while (auto c = commands.TakeNext()) processes.Observe(*c, now);
+    if (!options.run_dir.empty() && Clock::now() >= next_reload) {
+      // The files have what the topics lack (training success) and what a best-effort reader
+      // missed; a file caught mid-write is read again next time.
+      try {
+        state.Reload(LoadRunHistory(options.run_dir));
+        reload_failed = false;
+      } catch (const std::exception& error) {
+        if (!reload_failed) spdlog::warn("cannot reload {}: {}", options.run_dir, error.what());
+        reload_failed = true;
+      }
+      next_reload += std::chrono::seconds(5);
+    }
     if (Clock::now() >= next_table) {
       state.SetProcesses(processes.Rows(participant.DiscoveredParticipants(), now));
       next_table += std::chrono::seconds(1);
