@@ -8,14 +8,15 @@ set(GWNAV_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 gwnav_fastddsgen(idl_generated ${GWNAV_IDL_GEN_DIR} wire/gw_rl.idl wire/gw_tb.idl)
 
 add_library(idl STATIC ${idl_generated} dds/topics.cc dds/participant.cc dds/policy_weights_crc.cc
-            dds/testbench_names.cc dds/participant_security.cc)
+            dds/testbench_names.cc dds/participant_security.cc dds/participant_addresses.cc)
 target_include_directories(idl PUBLIC ${CMAKE_SOURCE_DIR} ${GWNAV_IDL_GEN_DIR})
 target_link_libraries(idl PUBLIC fastrtps fastcdr PRIVATE runtime spdlog::spdlog)
 target_compile_definitions(idl PRIVATE
   GWNAV_SOURCE_QOS_PROFILES="${CMAKE_CURRENT_SOURCE_DIR}/wire/qos_profiles.xml")
 # Generated code is not ours to warn about; our own files get the project warnings.
 set_source_files_properties(dds/topics.cc dds/participant.cc dds/policy_weights_crc.cc
-                            dds/testbench_names.cc dds/participant_security.cc PROPERTIES
+                            dds/testbench_names.cc dds/participant_security.cc
+                            dds/participant_addresses.cc PROPERTIES
   COMPILE_OPTIONS "${GWNAV_WARNINGS}")
 
 # The profiles file travels with the binaries: build/share/gwnav/qos_profiles.xml.

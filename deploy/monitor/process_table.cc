@@ -107,8 +107,10 @@ std::vector<ProcessRow> ProcessTable::Rows(
     if (it == rows.end()) {
       row.state = "GONE (was " + row.state + ")";
     } else {
-      // Discovery knows host and pid for every gwnav process; samples only for actors.
-      if (row.host.empty()) row.host = it->second.host;
+      // Discovery knows host and pid for every gwnav process; samples only for actors. Its host
+      // wins: on a multi-host domain it carries the address (network namespaces, or machines
+      // cloned from one image, share a hostname).
+      if (!it->second.host.empty()) row.host = it->second.host;
       if (row.pid == 0) row.pid = it->second.pid;
     }
     rows[key] = row;

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "deploy/runtime/logging.h"
 #include "idl/config/dds.pb.h"
@@ -22,6 +23,11 @@ void AddDomainFlags(CommandLine& cli) {
               "DDS transport profile: loopback, local or secure (overrides dds.transport_profile)");
   cli.AddFlag("security-dir", "DIR",
               "PKI folder of deploy/pki.sh for the secure profile (overrides dds.security_dir)");
+  cli.AddFlag("dds-peers", "A,B,...",
+              "multihost profile: every host's IPv4 address (overrides dds.peer_addresses)");
+  cli.AddFlag("dds-address", "ADDR",
+              "multihost profile: this host's address among the peers (overrides "
+              "dds.host_address; default: the peer this machine has)");
   cli.AddSwitch("print-config", "print the effective configuration and exit");
 }
 
@@ -45,8 +51,11 @@ ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role, 
   const pb::FieldDescriptor* dds_field = config->GetDescriptor()->FindFieldByName("dds");
   const bool has_dds = dds_field && dds_field->message_type() ==
                                         gw::config::DdsConfig::descriptor();
-  if ((cli.IsSet("domain") || cli.IsSet("transport") || cli.IsSet("security-dir")) && !has_dds) {
-    throw UsageError("--domain/--transport/--security-dir: the " + role +
+  const bool dds_flags = cli.IsSet("domain") || cli.IsSet("transport") ||
+                         cli.IsSet("security-dir") || cli.IsSet("dds-peers") ||
+                         cli.IsSet("dds-address");
+  if (dds_flags && !has_dds) {
+    throw UsageError("--domain/--transport/--security-dir/--dds-peers/--dds-address: the " + role +
                      " config has no dds section");
   }
   if (has_dds) {
@@ -61,6 +70,19 @@ ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role, 
       if (cli.Get("security-dir").empty()) throw UsageError("--security-dir expects a folder");
       dds->set_security_dir(cli.Get("security-dir"));
     }
+    if (cli.IsSet("dds-peers")) {
+      // Split only; the participant checks each address when it starts.
+      dds->clear_peer_addresses();
+      std::istringstream list(cli.Get("dds-peers"));
+      for (std::string peer; std::getline(list, peer, ',');) {
+        peer.erase(0, peer.find_first_not_of(' '));
+        peer.erase(peer.find_last_not_of(' ') + 1);
+        if (peer.empty()) throw UsageError("--dds-peers expects A,B,... without empty entries");
+        dds->add_peer_addresses(peer);
+      }
+      if (dds->peer_addresses().empty()) throw UsageError("--dds-peers expects A,B,...");
+    }
+    if (cli.IsSet("dds-address")) dds->set_host_address(cli.Get("dds-address"));
   }
   if (apply_flags) {
     apply_flags();

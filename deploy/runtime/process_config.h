@@ -1,8 +1,10 @@
 // The conventions every gwnav process follows for its configuration and identity:
 //   --config FILE         protobuf text config; default share/gwnav/config/<role>.pbtxt
 //   --domain N            overrides dds.domain_id
-//   --transport PROFILE   overrides dds.transport_profile (loopback, local, secure)
+//   --transport PROFILE   overrides dds.transport_profile (loopback, local, secure, multihost)
 //   --security-dir DIR    overrides dds.security_dir (the PKI folder of the secure profile)
+//   --dds-peers A,B,...   overrides dds.peer_addresses (the hosts of a multihost cluster)
+//   --dds-address ADDR    overrides dds.host_address (this host's address among them)
 //   --print-config        prints the effective config (after overrides) and exits 0
 //   --log-level LEVEL     trace|debug|info|warn|error|off
 // A main declares its own flags, calls AddProcessFlags(), parses, then LoadProcessConfig().

@@ -35,6 +35,7 @@
 #include <sstream>
 
 #include "idl/config/dds.pb.h"
+#include "idl/dds/participant_addresses.h"
 #include "idl/dds/participant_security.h"
 
 namespace gw::dds {
@@ -104,6 +105,8 @@ ParticipantOptions ParticipantOptionsFor(const gw::config::DdsConfig& dds, std::
   options.profile = dds.transport_profile();
   options.profiles_file = dds.profiles_file();
   options.security_dir = dds.security_dir();
+  options.peer_addresses.assign(dds.peer_addresses().begin(), dds.peer_addresses().end());
+  options.host_address = dds.host_address();
   options.name = name.empty() ? role : std::move(name);
   options.role = std::move(role);
   return options;
@@ -312,6 +315,75 @@ bool ApplySecurity(const ParticipantOptions& options, fdds::DomainParticipantQos
   return true;
 }
 
+// A multi-host profile (kMultihostProperty) binds, announces and listens on this host's address
+// and asks the cluster's hosts first; any other profile keeps its XML addresses and refuses
+// peers, so nothing leaves loopback unless a multi-host profile is chosen. Returns the host's
+// address, empty for other profiles.
+std::string ApplyHostAddresses(const ParticipantOptions& options, fdds::DomainParticipantQos* qos) {
+  const auto& properties = qos->properties().properties();
+  const bool multihost = std::any_of(properties.begin(), properties.end(), [](const auto& p) {
+    return p.name() == kMultihostProperty && p.value() == "true";
+  });
+  std::vector<std::string> peers = options.peer_addresses;
+  std::string host_address = options.host_address;
+  if (!multihost) {
+    if (!peers.empty() || !host_address.empty()) {
+      throw DdsError("DDS transport profile '" + options.profile + "' is not a multi-host " +
+                     "profile, but peer or host addresses were given: use --transport " +
+                     "multihost or drop them");
+    }
+    return {};
+  }
+  if (peers.empty()) {
+    if (const char* env = std::getenv(kPeersEnvironment); env && *env) peers = ParsePeerList(env);
+    if (const char* env = std::getenv(kHostAddressEnvironment); env && host_address.empty()) {
+      host_address = env;
+    }
+  }
+  if (peers.empty()) {
+    throw DdsError("DDS transport profile '" + options.profile + "' needs the cluster's peer " +
+                   "addresses (--dds-peers A,B,..., dds.peer_addresses or $" +
+                   std::string(kPeersEnvironment) + ")");
+  }
+  for (const auto& peer : peers) CheckUnicastIpv4(peer, "DDS peer address");
+  host_address = ChooseHostAddress(peers, host_address, LocalIpv4Addresses());
+
+  namespace rtps = frtps::rtps;
+  const auto locator_of = [](const std::string& address) {
+    rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    rtps::IPLocator::setIPv4(locator, address);
+    return locator;  // port 0: Fast DDS assigns the domain's well-known ports
+  };
+  auto& builtin = qos->wire_protocol().builtin;
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(locator_of(host_address));
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.initialPeersList.clear();
+  for (const auto& peer : peers) builtin.initialPeersList.push_back(locator_of(peer));
+  qos->wire_protocol().default_unicast_locator_list.clear();
+  qos->wire_protocol().default_unicast_locator_list.push_back(locator_of(host_address));
+  qos->wire_protocol().default_multicast_locator_list.clear();
+  // The profile's UDP descriptors are shared with every participant made from the profile:
+  // whitelist a copy.
+  bool has_udp = false;
+  for (auto& transport : qos->transport().user_transports) {
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
+            transport)) {
+      auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+      copy->interfaceWhiteList = {host_address};
+      transport = copy;
+      has_udp = true;
+    }
+  }
+  if (!has_udp || qos->transport().use_builtin_transports) {
+    throw DdsError("multi-host DDS profile '" + options.profile +
+                   "' must use only its own "
+                   "UDPv4 transport (useBuiltinTransports false)");
+  }
+  return host_address;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -484,7 +556,11 @@ Participant::Participant(const ParticipantOptions& options) {
   // Who is behind this participant, for monitors (propagated: sent in discovery).
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
-  qos.properties().properties().emplace_back(std::string(kHostProperty), host, true);
+  // On several hosts the address tells the machines apart (namespaces share one hostname).
+  const std::string host_address = ApplyHostAddresses(options, &qos);
+  std::string host_name(host);
+  if (!host_address.empty()) host_name.append("@").append(host_address);
+  qos.properties().properties().emplace_back(std::string(kHostProperty), host_name, true);
   qos.properties().properties().emplace_back(std::string(kPidProperty), std::to_string(::getpid()),
                                              true);
   const bool secure = ApplySecurity(options, &qos);

@@ -59,6 +59,11 @@ struct ParticipantOptions {
   // whose credentials this participant presents (one of kSecurityRoles).
   std::string security_dir;
   std::string role;
+  // Multi-host profiles only (participant_addresses.h): every host of the cluster, and this
+  // host's address among them (empty: found from this machine's interfaces). Empty peers fall
+  // back to $GWNAV_DDS_PEERS and $GWNAV_DDS_ADDRESS.
+  std::vector<std::string> peer_addresses;
+  std::string host_address;
 };
 
 // The options of a process's participant from its config's dds block (domain, transport

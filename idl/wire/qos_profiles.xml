@@ -19,6 +19,13 @@
                deploy/pki.sh makes (idl/dds/participant_security.h). Discovery is the same
                simple discovery with unicast initial peers as loopback: Fast DDS 2.9.1 does not
                combine Security with the Discovery Server (2.10 does).
+    multihost  a cluster over several machines (deploy/cluster.sh up --hosts FILE): UDPv4 only,
+               bound to this host's address, discovery by unicast announcements to every host of
+               the cluster (no multicast, no Discovery Server: README, "Many machines", says why).
+               The addresses are not in this file, because they differ per host: the process
+               adds them from dds.peer_addresses / --dds-peers (idl/dds/participant_addresses.h),
+               as the property gwnav.multihost asks. A larger lease (20 s) rides out a short
+               network outage without dropping the peer; a longer outage ends in rediscovery.
   All raise maxInitialPeersRange to 64 so up to 64 participants on one host find each other
   (the default 4 only reaches participant ids 0-3), and use 4 MiB socket buffers (7 k against
   27-35 k msg/s for 1 KB reliable samples between two processes on a 2-core machine).
@@ -40,6 +47,14 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
+      </transport_descriptor>
+      <transport_descriptor>
+        <!-- Its interface whitelist is added by the process: this host's address only. -->
+        <transport_id>gw_udp_host</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <maxInitialPeersRange>64</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>gw_shm_32mib</transport_id>
@@ -124,6 +139,26 @@
           <transport_id>gw_shm_32mib</transport_id>
           <transport_id>gw_udp_loopback</transport_id>
         </userTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="multihost">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>20</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>gw_udp_host</transport_id>
+        </userTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>gwnav.multihost</name><value>true</value></property>
+          </properties>
+        </propertiesPolicy>
       </rtps>
     </participant>
 

@@ -98,3 +98,16 @@ TEST(ProcessTable, TestbenchRolesComeFromTheirTopics) {
   EXPECT_EQ(rows[2].role, "tracker");
   EXPECT_EQ(rows[2].state, "LOST: no wire");
 }
+
+TEST(ProcessTable, DiscoverysHostWithItsAddressWinsOverTheHeartbeatsHostname) {
+  m::ProcessTable table;
+  table.Observe(Status(3, rl::ACTOR_TRAINING, 0), 10.0);  // hostname "hostB"
+  auto peer = Peer("actor_worker:3", 1003);
+  peer.host = "hostB@10.77.0.3";
+  const auto rows = table.Rows({peer}, 11.0);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].host, "hostB@10.77.0.3");
+  // Without discovery's host (a process that announces none), the heartbeat's stays.
+  peer.host.clear();
+  EXPECT_EQ(table.Rows({peer}, 11.0).at(0).host, "hostB");
+}

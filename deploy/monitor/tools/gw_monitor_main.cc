@@ -25,6 +25,7 @@
 #include "deploy/runtime/shutdown_signal.h"
 #include "idl/config/config_loader.h"
 #include "idl/dds/participant.h"
+#include "idl/dds/participant_addresses.h"
 
 namespace {
 
@@ -51,6 +52,9 @@ int main(int argc, char** argv) {
   cli.AddFlag("transport", "PROFILE", "DDS transport profile (loopback, local, secure)",
               "loopback");
   cli.AddFlag("security-dir", "DIR", "PKI folder of deploy/pki.sh for the secure profile");
+  cli.AddFlag("dds-peers", "A,B,...",
+              "multihost profile: every host's IPv4 address (default $GWNAV_DDS_PEERS)");
+  cli.AddFlag("dds-address", "ADDR", "multihost profile: this host's address among the peers");
   cli.AddFlag("duration-s", "S", "stop after S seconds (0: at Ctrl-C)", "0");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "warn");
   const std::string topic_help = "the topic: gw/rl/PolicyWeights or PolicyWeights";
@@ -141,6 +145,8 @@ int main(int argc, char** argv) {
     po.name = "monitor:" + std::to_string(::getpid());
     po.role = "monitor";
     po.security_dir = cli.Get("security-dir");
+    if (cli.IsSet("dds-peers")) po.peer_addresses = gw::dds::ParsePeerList(cli.Get("dds-peers"));
+    po.host_address = cli.Get("dds-address");
     gw::dds::Participant participant(po);
     if (cli.subcommand() == "list") return gw::monitor::ListVerb(participant, options, std::cout);
     if (cli.subcommand() == "echo") {
