@@ -122,7 +122,7 @@ namespace {
 template <class Print>
 int WindowVerb(gw::dds::Participant& participant, const TopicEntry& topic,
                const VerbOptions& options, std::ostream& out, Print print) {
-  auto tap = OpenTap(participant, topic);
+  auto tap = OpenTap(participant, topic, TapContent::kSizeOnly);
   RateWindow window(std::max<size_t>(options.window, 2));
   const Deadline deadline(options.duration_s);
   auto next_print = Clock::now() + Millis(options.period_s);

@@ -16,8 +16,9 @@ double SteadySeconds() {
 template <class T>
 class TypedTap : public TopicTap {
  public:
-  TypedTap(gw::dds::Participant& participant, std::string_view topic_name)
-      : reader_(participant.MakeReaderOnTopic<T>(topic_name, MonitorProfileFor<T>())) {}
+  TypedTap(gw::dds::Participant& participant, std::string_view topic_name, TapContent content)
+      : reader_(participant.MakeReaderOnTopic<T>(topic_name, MonitorProfileFor<T>())),
+        content_(content) {}
 
   bool Next(std::chrono::milliseconds timeout, TapSample* out) override {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -27,7 +28,11 @@ class TypedTap : public TopicTap {
         out->received_s = SteadySeconds();
         out->source_stamp_s = static_cast<double>(source_ns) * 1e-9;
         out->serialized_bytes = gw::dds::SerializedSize(*sample);
-        out->fields = FieldsOf(*sample);
+        if (content_ == TapContent::kFields) {
+          out->fields = FieldsOf(*sample);
+        } else {
+          out->fields.clear();
+        }
         return true;
       }
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -40,11 +45,13 @@ class TypedTap : public TopicTap {
 
  private:
   gw::dds::Reader<T> reader_;
+  TapContent content_;
 };
 
 template <class T>
-std::unique_ptr<TopicTap> Open(gw::dds::Participant& participant, std::string_view topic_name) {
-  return std::make_unique<TypedTap<T>>(participant, topic_name);
+std::unique_ptr<TopicTap> Open(gw::dds::Participant& participant, std::string_view topic_name,
+                               TapContent content) {
+  return std::make_unique<TypedTap<T>>(participant, topic_name, content);
 }
 
 template <class T>
@@ -97,8 +104,9 @@ std::string KnownTopicNames() {
   return names;
 }
 
-std::unique_ptr<TopicTap> OpenTap(gw::dds::Participant& participant, const TopicEntry& entry) {
-  return entry.open(participant, entry.topic_name);
+std::unique_ptr<TopicTap> OpenTap(gw::dds::Participant& participant, const TopicEntry& entry,
+                                  TapContent content) {
+  return entry.open(participant, entry.topic_name, content);
 }
 
 }  // namespace gw::monitor

@@ -30,8 +30,13 @@ struct TapSample {
   double received_s = 0;      // steady clock, seconds
   double source_stamp_s = 0;  // the writer's clock at write time, seconds since the epoch
   uint32_t serialized_bytes = 0;
-  Fields fields;
+  Fields fields;  // empty from a tap opened for TapContent::kSizeOnly
 };
+
+// What a tap makes of each sample: its fields (echo), or only its size and times (hz, bw),
+// which spares formatting every field of every sample: a third of the CPU hz spends on a
+// cluster's EpisodeChunks.
+enum class TapContent { kFields, kSizeOnly };
 
 class TopicTap {
  public:
@@ -44,7 +49,8 @@ class TopicTap {
 struct TopicEntry {
   std::string_view topic_name;  // "gw/rl/EpisodeChunk"
   std::string_view type_name;   // "gw::rl::v2::EpisodeChunk"
-  std::unique_ptr<TopicTap> (*open)(gw::dds::Participant& participant, std::string_view topic_name);
+  std::unique_ptr<TopicTap> (*open)(gw::dds::Participant& participant, std::string_view topic_name,
+                                    TapContent content);
   std::vector<std::string> (*field_names)();  // FieldsOf()'s names, in order
 };
 
@@ -69,6 +75,7 @@ const TopicEntry* FindTopic(std::string_view name);
 std::string KnownTopicNames();
 
 // A tap on `entry`'s topic.
-std::unique_ptr<TopicTap> OpenTap(gw::dds::Participant& participant, const TopicEntry& entry);
+std::unique_ptr<TopicTap> OpenTap(gw::dds::Participant& participant, const TopicEntry& entry,
+                                  TapContent content = TapContent::kFields);
 
 }  // namespace gw::monitor

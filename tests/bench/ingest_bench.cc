@@ -64,7 +64,11 @@ int main(int argc, char** argv) {
     gw::dds::Participant writer_side(options);
     auto reader = reader_side.MakeReader<wire::EpisodeChunk>();
     auto writer = writer_side.MakeWriter<wire::EpisodeChunk>();
-    if (!writer.WaitForMatchedReaders(1, std::chrono::seconds(10))) {
+    // Both sides: the writer's first match may be another reader on the domain (a monitor), and
+    // a writer that floods before our reader matched starves the match itself (the reader never
+    // received a chunk with two monitors attached).
+    if (!writer.WaitForMatchedReaders(1, std::chrono::seconds(10)) ||
+        !reader.WaitForMatchedWriters(1, std::chrono::seconds(10))) {
       std::cerr << "ingest_bench: the reader did not match\n";
       return 1;
     }

@@ -9,6 +9,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -137,6 +140,44 @@ TEST_F(MonitorProcess, EchoPrintsFieldsOneFieldOrCsv) {
       << lines[0];
   EXPECT_NE(lines[1].find(",[1000 floats],4000,"), std::string::npos) << lines[1];
   EXPECT_NE(lines[1].find(",true,"), std::string::npos) << "crc_ok: " << lines[1];
+}
+
+// The nice value of process `pid` (/proc/PID/stat field 19), or -100 if it cannot be read.
+int NiceOf(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const size_t name_end = text.rfind(')');
+  if (name_end == std::string::npos) return -100;
+  std::istringstream fields(text.substr(name_end + 2));  // field 3 onwards
+  std::string field;
+  for (int i = 3; i < 19 && fields >> field; ++i) {
+  }
+  int nice = -100;
+  fields >> nice;
+  return nice;
+}
+
+// A monitor is an observer: it runs at nice 10 (all its threads), so on a busy machine it takes
+// no CPU from the learner; --nice sets another value.
+TEST_F(MonitorProcess, RunsAtNiceTenUnlessToldOtherwise) {
+  for (const auto& [flags, expected] :
+       std::vector<std::pair<std::vector<std::string>, int>>{{{}, 10}, {{"--nice", "3"}, 3}}) {
+    std::vector<std::string> argv = {
+        t::Executable("gw-monitor"),    "status", "--duration-s", "20", "--domain",
+        std::to_string(t::TestDomain())};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    t::ChildProcess monitor(argv, dir_ + "/nice.log");
+    std::this_thread::sleep_for(1500ms);  // past start-up: DDS's threads exist
+    EXPECT_EQ(NiceOf(monitor.pid()), expected) << monitor.Output();
+    // Every thread, not only the main one (Linux keeps a nice value per thread).
+    for (const auto& task :
+         std::filesystem::directory_iterator("/proc/" + std::to_string(monitor.pid()) + "/task")) {
+      EXPECT_EQ(NiceOf(std::stoi(task.path().filename().string())), expected)
+          << "thread " << task.path().filename();
+    }
+    monitor.Signal(SIGTERM);
+    EXPECT_EQ(monitor.WaitExit(10s), std::optional<int>(0)) << monitor.Output();
+  }
 }
 
 // ManipulatorCommand's writers own it exclusively: a monitor's reader must too, or it would

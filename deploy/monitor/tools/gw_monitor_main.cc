@@ -9,9 +9,14 @@
 //
 // TOPIC is a full name (gw/rl/PolicyWeights) or its last part (PolicyWeights). Every reader is
 // best effort, so a monitor never slows a writer. Common flags: --domain, --transport,
-// --security-dir (role "monitor" under DDS Security), --duration-s (stop after that long).
+// --security-dir (role "monitor" under DDS Security), --duration-s (stop after that long),
+// --nice (default 10: a monitor yields the CPU to the processes it watches).
+#include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 #include <string>
 
@@ -56,6 +61,8 @@ int main(int argc, char** argv) {
               "multihost profile: every host's IPv4 address (default $GWNAV_DDS_PEERS)");
   cli.AddFlag("dds-address", "ADDR", "multihost profile: this host's address among the peers");
   cli.AddFlag("duration-s", "S", "stop after S seconds (0: at Ctrl-C)", "0");
+  cli.AddFlag("nice", "N",
+              "nice value 0-19 of the whole monitor: an observer yields the CPU to the run", "10");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "warn");
   const std::string topic_help = "the topic: gw/rl/PolicyWeights or PolicyWeights";
 
@@ -93,6 +100,12 @@ int main(int argc, char** argv) {
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-monitor", -1, cli.Get("log-level"));
     gw::deploy::ShutdownSignal::Install();
+    // Before any thread starts (DDS's threads inherit it): on a machine the run keeps busy, a
+    // monitor at nice 0 would take its CPU from the learner, which paces the whole cluster.
+    const int nice_value = static_cast<int>(cli.GetInt("nice", 0, 19));
+    if (::setpriority(PRIO_PROCESS, 0, nice_value) != 0) {
+      spdlog::warn("cannot set nice {}: {}", nice_value, std::strerror(errno));
+    }
     const auto& command = cli.chosen();
     gw::monitor::VerbOptions options;
     options.duration_s = cli.GetDouble("duration-s");
