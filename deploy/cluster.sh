@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# A local training cluster: one gw-learner and N gw-actor processes on one DDS domain,
-# supervised, loopback-only unless the configs choose another transport profile.
+# A training cluster: one gw-learner and N gw-actor processes on one DDS domain, supervised,
+# loopback-only unless the configs choose another transport profile or --hosts spreads it over
+# several machines.
 #
 # Usage:
-#   deploy/cluster.sh up     [--actors N] [--config F] [--actor-config F] [--run-dir D]
-#                            [--domain ID] [--max-wall-s S] [--stop-at-success R]
-#                            [--security PKI_DIR]
+#   deploy/cluster.sh up     [--actors N | --hosts FILE [--remote-shell CMD]] [--config F]
+#                            [--actor-config F] [--run-dir D] [--domain ID] [--max-wall-s S]
+#                            [--stop-at-success R] [--security PKI_DIR]
 #   deploy/cluster.sh down   --run-dir D
 #   deploy/cluster.sh status --run-dir D
 #   deploy/cluster.sh logs   --run-dir D [--follow]
@@ -21,13 +22,17 @@
 # pid is the one that was started, so a stale file never hits another process.
 # --security PKI_DIR runs every process on the secure profile (DDS Security) with the
 # certificates of PKI_DIR (deploy/pki.sh; README, section "Security").
+# --hosts FILE runs the learner here, on the file's first host, and the file's actors on its
+# hosts (deploy/lib/hosts.sh describes the file), all on the multihost transport profile; the
+# remote ones through --remote-shell (default $GWNAV_REMOTE_SHELL, else ssh in batch mode),
+# their logs in D/logs/ like the local ones. Every host is checked before anything starts.
 # Exit codes: 0 stopped cleanly, 1 a process could not be started or stopped, 2 usage.
 set -euo pipefail
 
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin_dir=${GWNAV_BIN_DIR:-$repo_root/build/bin}
 
-usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,30p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die_usage() { echo "cluster.sh: $*" >&2; usage >&2; exit 2; }
 log() { printf '[cluster %s] %s\n' "$(date +%H:%M:%S)" "$*"; }
 
@@ -43,6 +48,9 @@ domain=0
 max_wall_s=""
 stop_at_success=""
 security=""
+hosts_file=""
+actors_given=0
+remote_shell_text=${GWNAV_REMOTE_SHELL:-ssh -o BatchMode=yes -o ConnectTimeout=5 -o ServerAliveInterval=5 -o ServerAliveCountMax=3}
 follow=0
 # The value of flag $1, which must follow it ($2 is "" when it is missing).
 value_of() {
@@ -51,10 +59,12 @@ value_of() {
 }
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --actors|--config|--actor-config|--run-dir|--domain|--max-wall-s|--stop-at-success|--security)
+    --actors|--config|--actor-config|--run-dir|--domain|--max-wall-s|--stop-at-success|--security|--hosts|--remote-shell)
       value=$(value_of "$@") || exit 2
       case "$1" in
-        --actors) actors=$value ;;
+        --actors) actors=$value; actors_given=1 ;;
+        --hosts) hosts_file=$value ;;
+        --remote-shell) remote_shell_text=$value ;;
         --config) config=$value ;;
         --actor-config) actor_config=$value ;;
         --run-dir) run_dir=$value ;;
@@ -72,6 +82,7 @@ done
 
 [[ "$actors" =~ ^[0-9]+$ && "$actors" -ge 1 && "$actors" -le 200 ]] ||
   die_usage "--actors expects an integer in 1..200, got '$actors'"
+[[ -z "$hosts_file" || "$command" == up ]] || die_usage "--hosts belongs to up"
 [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]] ||
   die_usage "--domain expects an integer in 0..232, got '$domain'"
 
@@ -83,6 +94,21 @@ learner_stop_s=120
 # alive, pid files (record_pid, pid_of), stop_pids, clean_shm: shared with testbench.sh.
 source "$repo_root/deploy/lib/processes.sh"
 dds_args_for "$domain" "$security" || exit 2
+
+# ---- several machines: the hosts file decides where the actors run -------------------------
+source "$repo_root/deploy/lib/hosts.sh"
+read -r -a remote_shell <<< "$remote_shell_text"
+if [[ -n "$hosts_file" && "$command" == up ]]; then
+  (( actors_given )) && die_usage "--actors and --hosts: the hosts file says how many actors run where"
+  [[ -z "$security" ]] || die_usage "--security and --hosts: Fast DDS 2.9 here has no secure" \
+    "multi-host profile yet (README, \"Many machines\")"
+  (( ${#remote_shell[@]} > 0 )) || die_usage "--remote-shell expects a command"
+  parse_hosts "$hosts_file" || exit 2
+  actors=0
+  for n in "${host_actors[@]}"; do actors=$((actors + n)); done
+  bin_dir=${host_bins[0]}
+  dds_args+=(--transport multihost --dds-peers "$(host_peer_list)")
+fi
 
 # ---- down / status / logs: act on a running (or finished) cluster's run dir ----------------
 need_run_dir() {
@@ -103,6 +129,13 @@ case "$command" in
     fi
     # Whatever the supervisor left (it was killed, or it is stuck): only processes that are
     # still the ones the pid files recorded.
+    # Remote actors first: a holder that ends closes its actor's stdin, which stops that actor.
+    holders=()
+    for f in "$run_dir"/cluster/*.holder.pid; do
+      [[ -f "$f" ]] || continue
+      p=$(pid_of "$f"); [[ -n "$p" ]] && holders+=("$p")
+    done
+    (( ${#holders[@]} )) && stop_pids 5 "${holders[@]}"
     left=()
     for f in "$run_dir"/cluster/*.pid; do
       [[ -f "$f" ]] || continue
@@ -110,7 +143,7 @@ case "$command" in
       if [[ -n "$p" ]]; then left+=("$p"); else log "$(basename "$f"): not running"; fi
     done
     stop_pids "$learner_stop_s" "${left[@]}"
-    rm -f "$run_dir"/cluster/*.pid
+    rm -f "$run_dir"/cluster/*.pid "$run_dir"/cluster/*.stdin
     clean_shm
     log "stopped"
     exit 0 ;;
@@ -126,6 +159,10 @@ case "$command" in
       n=$((n + 1)); alive "$(pid_of "$f")" && up=$((up + 1))
     done
     echo "actors: $up of $n running"
+    if [[ -f "$run_dir/cluster/hosts.txt" ]]; then
+      echo "hosts (cluster/hosts.txt; remote actors are counted by their remote shell):"
+      sed 's/^/  /' "$run_dir/cluster/hosts.txt"
+    fi
     if [[ -f "$run_dir/metrics.csv" ]]; then
       echo "latest metrics (metrics.csv):"
       head -1 "$run_dir/metrics.csv"; tail -1 "$run_dir/metrics.csv"
@@ -141,8 +178,10 @@ case "$command" in
 esac
 
 # ---- up ------------------------------------------------------------------------------------
+# With --hosts, check_hosts below looks for them on every host, the first one included.
 for exe in gw-learner gw-actor; do
-  [[ -x "$bin_dir/$exe" ]] || { echo "cluster.sh: $bin_dir/$exe is missing: run deploy/setup.sh first" >&2; exit 1; }
+  [[ -n "$hosts_file" || -x "$bin_dir/$exe" ]] ||
+    { echo "cluster.sh: $bin_dir/$exe is missing: run deploy/setup.sh first" >&2; exit 1; }
 done
 [[ -f "$config" ]] || die_usage "--config: no file '$config'"
 [[ -f "$actor_config" ]] || die_usage "--actor-config: no file '$actor_config'"
@@ -154,6 +193,10 @@ actor_config=$(cd "$(dirname "$actor_config")" && pwd)/$(basename "$actor_config
 
 old=$(pid_of "$run_dir/cluster/supervisor.pid")
 if alive "$old"; then echo "cluster.sh: a cluster already runs in $run_dir (pid $old)" >&2; exit 1; fi
+if [[ -n "$hosts_file" ]]; then
+  log "checking the ${#host_names[@]} hosts of $hosts_file"
+  check_hosts || { echo "cluster.sh: nothing was started" >&2; exit 1; }
+fi
 record_pid $$ "$run_dir/cluster/supervisor.pid"
 
 # Catch a config error before anything starts (both print file:line:col messages). The
@@ -170,7 +213,25 @@ learner_args=(--config "$config" "${dds_args[@]}" --progress-period-s 5)
 
 has_checkpoint() { compgen -G "$run_dir/checkpoints/*.gwck" >/dev/null; }
 
-declare -A pid backoff next_start started_at
+declare -A pid backoff next_start started_at holder
+# Which host each actor runs on (an index into host_*; 0 = this machine, also without --hosts).
+actor_host=()
+if [[ -n "$hosts_file" ]]; then
+  for h in "${!host_names[@]}"; do
+    for ((k = 0; k < ${host_actors[$h]}; k++)); do actor_host+=("$h"); done
+  done
+  : > "$run_dir/cluster/hosts.txt"
+  next=0
+  for h in "${!host_names[@]}"; do
+    n=${host_actors[$h]}
+    ids="none"; (( n > 0 )) && ids="$next-$((next + n - 1))"
+    printf '%s %s actors %s%s\n' "${host_names[$h]}" "${host_addresses[$h]}" "$ids" \
+      "$( (( h == 0 )) && echo ' (learner)')" >> "$run_dir/cluster/hosts.txt"
+    next=$((next + n))
+  done
+else
+  for ((k = 0; k < actors; k++)); do actor_host+=(0); done
+fi
 # A process that has run this long is stable: its next restart waits 1 s again.
 stable_after_s=${GWNAV_CLUSTER_STABLE_S:-60}
 start_learner() {
@@ -186,12 +247,36 @@ start_actor() {
   # Simulation threads run at nice 10: the learner is the one process every actor waits for
   # (its rate limiter paces them), so it must not get only 1/(N+1) of the CPU behind its own
   # actors; the actors' DDS and heartbeat threads stay at 0 (weights arrive promptly).
-  local i=$1
+  local i=$1 h=${actor_host[$1]}
+  if (( h > 0 )); then start_remote_actor "$i" "$h"; return; fi
   "$bin_dir/gw-actor" --config "$actor_config" "${dds_args[@]}" --actor-id "$i" --sim-nice 10 \
     >>"$run_dir/logs/actor-$i.log" 2>&1 &
   pid[actor-$i]=$!
   started_at[actor-$i]=$SECONDS
   record_pid "${pid[actor-$i]}" "$run_dir/cluster/actor-$i.pid"
+}
+# A remote actor: the remote shell's pid stands for it; a holder keeps its stdin open.
+start_remote_actor() {
+  local i=$1 h=$2 fifo="$run_dir/cluster/actor-$1.stdin"
+  stop_holder "$i"
+  [[ -p "$fifo" ]] || { rm -f "$fifo"; mkfifo "$fifo"; }
+  local command
+  command=$(remote_actor_command "${host_bins[$h]}" "$run_dir/actor_config.pbtxt" "$domain-$i" \
+    "${dds_args[@]}" --actor-id "$i" --sim-nice 10)
+  echo "[cluster $(date +%H:%M:%S)] actor $i on ${host_names[$h]} (${host_addresses[$h]})" \
+    >> "$run_dir/logs/actor-$i.log"
+  "${remote_shell[@]}" "${host_names[$h]}" "$command" < "$fifo" >>"$run_dir/logs/actor-$i.log" 2>&1 &
+  pid[actor-$i]=$!
+  sleep 2147483647 > "$fifo" &
+  holder[actor-$i]=$!
+  started_at[actor-$i]=$SECONDS
+  record_pid "${pid[actor-$i]}" "$run_dir/cluster/actor-$i.pid"
+  record_pid "${holder[actor-$i]}" "$run_dir/cluster/actor-$i.holder.pid"
+}
+stop_holder() {
+  local p=${holder[actor-$1]:-}
+  if alive "$p"; then kill -TERM "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; fi
+  holder[actor-$1]=""
 }
 
 stopping=0
@@ -199,10 +284,25 @@ shutdown() {
   stopping=1
   log "stopping: SIGTERM to the actors and the learner (final checkpoint)"
   local actor_pids=() k
-  for k in "${!pid[@]}"; do [[ $k == actor-* ]] && actor_pids+=("${pid[$k]}"); done
-  stop_pids "$actor_stop_s" "${actor_pids[@]}"
+  # A remote actor stops when its holder ends (its stdin closes); its remote shell ends after
+  # it, with its last log lines. A local one gets SIGTERM. Both get actor_stop_s.
+  for k in "${!holder[@]}"; do stop_holder "${k#actor-}"; done
+  for k in "${!pid[@]}"; do
+    [[ $k == actor-* ]] || continue
+    actor_pids+=("${pid[$k]}")
+    if (( ${actor_host[${k#actor-}]} == 0 )) && alive "${pid[$k]}"; then
+      kill -TERM "${pid[$k]}" 2>/dev/null || true
+    fi
+  done
+  local deadline=$((SECONDS + actor_stop_s)) any=1 p
+  while (( any && SECONDS < deadline )); do
+    any=0
+    for p in "${actor_pids[@]}"; do alive "$p" && any=1; done
+    (( any )) && sleep 0.2
+  done
+  stop_pids 2 "${actor_pids[@]}"
   stop_pids "$learner_stop_s" "${pid[learner]:-}"
-  rm -f "$run_dir"/cluster/*.pid
+  rm -f "$run_dir"/cluster/*.pid "$run_dir"/cluster/*.stdin
   clean_shm
   log "stopped; resume with: deploy/cluster.sh up --run-dir $run_dir"
   exit 0
@@ -210,6 +310,7 @@ shutdown() {
 trap shutdown INT TERM
 
 log "run dir $run_dir, domain $domain, $actors actors, logs in $run_dir/logs/"
+[[ -n "$hosts_file" ]] && log "hosts: $(paste -sd';' "$run_dir/cluster/hosts.txt")"
 start_learner
 for ((i = 0; i < actors; i++)); do start_actor "$i"; backoff[actor-$i]=1; next_start[actor-$i]=0; done
 backoff[learner]=1; next_start[learner]=0

@@ -4,7 +4,9 @@
 # only checks the package list and runs an incremental build.
 #
 # Usage: deploy/setup.sh [--build-dir DIR] [--build-type Release|Debug|RelWithDebInfo]
-#                        [--sanitize] [--no-native] [--jobs N]
+#                        [--sanitize] [--no-native] [--jobs N] [--cluster-tests]
+# --cluster-tests also installs deploy/packages-cluster-tests.txt (Slurm, munge and sshd, for
+# the tests that deploy/test.sh --cluster-tests runs); a lab's cluster has its own.
 set -euo pipefail
 
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -13,8 +15,9 @@ build_type=Release
 sanitize=OFF
 native=ON
 jobs=$(nproc)
+package_lists=("$repo_root/deploy/packages.txt")
 
-usage() { sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -23,6 +26,7 @@ while [[ $# -gt 0 ]]; do
     --sanitize) sanitize=ON; shift ;;
     --no-native) native=OFF; shift ;;
     --jobs) jobs=$2; shift 2 ;;
+    --cluster-tests) package_lists+=("$repo_root/deploy/packages-cluster-tests.txt"); shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "setup.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -31,7 +35,7 @@ done
 log() { printf '[setup] %s\n' "$*"; }
 
 # ---- packages -------------------------------------------------------------------------------
-mapfile -t wanted < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$repo_root/deploy/packages.txt" | grep -v '^$')
+mapfile -t wanted < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "${package_lists[@]}" | grep -v '^$')
 missing=()
 for pkg in "${wanted[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)

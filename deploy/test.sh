@@ -5,13 +5,18 @@
 # Exits non-zero on any failure.
 #
 # Usage: deploy/test.sh [setup.sh flags, e.g. --sanitize --build-dir build-asan]
+#        deploy/test.sh --cluster-tests   only the tests of clusters across machines that the
+#                 default run leaves out (labels slurm, ssh: a one-node Slurm and sshd in network
+#                 namespaces that the tests start; installs Slurm, munge and sshd first; ~5 min)
 set -euo pipefail
 
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="$repo_root/build"
 args=("$@")
+cluster_tests=0
 for ((i = 0; i < ${#args[@]}; i++)); do
   [[ "${args[$i]}" == "--build-dir" ]] && build_dir=${args[$((i + 1))]}
+  [[ "${args[$i]}" == "--cluster-tests" ]] && cluster_tests=1
 done
 
 "$repo_root/deploy/setup.sh" "$@"
@@ -25,9 +30,14 @@ unset ROS_DISCOVERY_SERVER FASTRTPS_DEFAULT_PROFILES_FILE
 test_tmp=$(mktemp -d "${TMPDIR:-/tmp}/gwnav_tests.XXXXXX")
 trap 'rm -rf "$test_tmp"' EXIT
 
-echo "[test] running unit and integration tests"
 cd "$build_dir"
 status=0
+if (( cluster_tests )); then
+  echo "[test] running the Slurm and ssh cluster tests"
+  TMPDIR="$test_tmp" ctest --output-on-failure --no-tests=error -L 'slurm|ssh' || status=$?
+  exit "$status"
+fi
+echo "[test] running unit and integration tests"
 TMPDIR="$test_tmp" ctest --output-on-failure --no-tests=error -j "$(nproc)" -L 'unit|integration' ||
   status=$?
 

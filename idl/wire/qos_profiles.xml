@@ -146,6 +146,11 @@
       <rtps>
         <builtin>
           <discovery_config>
+            <!-- Every announcement goes to maxInitialPeersRange (64) ports on every host: 24
+                 participants on 3 hosts put 1.95 MB/s on the links (tests/bench/
+                 discovery_bench.sh). 5 s would cut that by 2.5 (measured 0.78 MB/s), but the
+                 running participants answer a newcomer only at their next announcement, so it
+                 took up to 5 s to be seen, longer than a monitor's discovery window: 2 s. -->
             <leaseDuration><sec>20</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
           </discovery_config>

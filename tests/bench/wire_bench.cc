@@ -10,6 +10,10 @@
 //    Reported per delivery (p50, p99) and per version until the last reader had it.
 //  - With --security-dir D (a PKI folder of deploy/pki.sh) the same over the "secure" profile
 //    (DDS Security: signed chunks and weights), for the cost of security beside loopback.
+//  - --transports picks the profiles (default loopback,local). Across machines:
+//    --transports multihost --child-netns NS1,NS2 runs the children in those network
+//    namespaces (child i in NS[i mod n], through `ip netns exec`), the peers from
+//    $GWNAV_DDS_PEERS; tests/bench/multihost_bench.sh builds the namespaces and runs it so.
 // Child processes are this executable again with --role; all are ended by recorded pid.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -44,6 +48,8 @@ constexpr uint32_t kChunkSteps = 300;
 
 // The PKI folder of the secure profile (--security-dir), empty without it.
 std::string g_security_dir;
+// Network namespaces the children run in (--child-netns), empty: this one.
+std::vector<std::string> g_child_netns;
 
 // `role` is the DDS Security role the participant presents on the secure profile.
 gw::dds::ParticipantOptions Options(int domain, const std::string& transport,
@@ -124,8 +130,14 @@ struct ChunkFigures {
   size_t chunk_bytes = 0;
 };
 
-std::vector<std::string> ChildBase(const std::string& self, int domain, const std::string& t) {
-  std::vector<std::string> args = {self, "--domain", std::to_string(domain), "--transport", t};
+std::vector<std::string> ChildBase(const std::string& self, int domain, const std::string& t,
+                                   int index) {
+  std::vector<std::string> args;
+  if (!g_child_netns.empty()) {
+    const auto& netns = g_child_netns[static_cast<size_t>(index) % g_child_netns.size()];
+    args = {"/bin/ip", "netns", "exec", netns};
+  }
+  args.insert(args.end(), {self, "--domain", std::to_string(domain), "--transport", t});
   if (!g_security_dir.empty()) args.insert(args.end(), {"--security-dir", g_security_dir});
   return args;
 }
@@ -137,7 +149,7 @@ ChunkFigures MeasureChunks(const std::string& self, const std::string& dir, int 
   const double warmup_s = 1.0;
   std::vector<std::unique_ptr<t::ChildProcess>> children;
   for (int i = 0; i < writers; ++i) {
-    auto args = ChildBase(self, domain, transport);
+    auto args = ChildBase(self, domain, transport, i);
     args.insert(args.end(), {"--role", "chunk-writer", "--id", std::to_string(i), "--seconds",
                              std::to_string(warmup_s + window_s + 1.5)});
     children.push_back(std::make_unique<t::ChildProcess>(
@@ -187,7 +199,7 @@ WeightsFigures MeasureWeights(const std::string& self, const std::string& dir, i
   auto writer = participant.MakeWriter<gw::rl::v2::PolicyWeights>();
   std::vector<std::unique_ptr<t::ChildProcess>> children;
   for (int i = 0; i < readers; ++i) {
-    auto args = ChildBase(self, domain, transport);
+    auto args = ChildBase(self, domain, transport, i);
     args.insert(args.end(), {"--role", "weights-reader", "--id", std::to_string(i),
                              "--weights-count", std::to_string(count)});
     children.push_back(std::make_unique<t::ChildProcess>(
@@ -256,6 +268,9 @@ int main(int argc, char** argv) {
   cli.AddFlag("weights-count", "N", "PolicyWeights versions published", "40");
   cli.AddFlag("transport", "PROFILE", "(child roles) transport profile", "loopback");
   cli.AddFlag("security-dir", "DIR", "PKI folder of deploy/pki.sh: measure the secure profile too");
+  cli.AddFlag("transports", "A,B", "transport profiles to measure", "loopback,local");
+  cli.AddFlag("child-netns", "NS1,NS2",
+              "run child i in network namespace NS[i mod n] (multihost measurements)");
   cli.AddFlag("role", "ROLE", "(internal) chunk-writer | weights-reader");
   cli.AddFlag("id", "N", "(internal) child index", "0");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
@@ -292,7 +307,17 @@ int main(int argc, char** argv) {
 
     std::map<std::string, ChunkFigures> chunks;
     std::map<std::string, WeightsFigures> weights;
-    std::vector<std::string> transports = {"loopback", "local"};
+    const auto split = [](const std::string& list) {
+      std::vector<std::string> items;
+      std::istringstream in(list);
+      for (std::string item; std::getline(in, item, ',');) {
+        if (!item.empty()) items.push_back(item);
+      }
+      return items;
+    };
+    std::vector<std::string> transports = split(cli.Get("transports"));
+    if (transports.empty()) throw gw::deploy::UsageError("--transports expects A,B,...");
+    g_child_netns = split(cli.Get("child-netns"));
     if (!g_security_dir.empty()) transports.push_back("secure");
     for (const std::string& transport : transports) {
       spdlog::info("EpisodeChunk: {} writers -> 1 reader over '{}' ({} s window)", writers,
@@ -311,8 +336,8 @@ int main(int argc, char** argv) {
     std::ostringstream json;
     json.setf(std::ios::fixed);
     json.precision(3);
-    const auto& lb = chunks["loopback"];
-    const auto& wl = weights["loopback"];
+    const auto& lb = chunks[transports.front()];
+    const auto& wl = weights[transports.front()];
     json << "{\"writers\": " << writers << ", \"readers\": " << readers
          << ", \"chunk_bytes\": " << lb.chunk_bytes << ", \"weights_bytes\": " << floats * 4
          << ",\n \"chunks_per_s\": " << lb.chunks_per_s << ", \"chunk_mb_per_s\": " << lb.mb_per_s

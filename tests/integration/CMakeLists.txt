@@ -45,3 +45,27 @@ set_tests_properties(cluster_script_test PROPERTIES
 gwnav_test(bench_experience_test integration SOURCES bench_experience_test.cc
            LIBS learner_wire idl idl_config runtime TIMEOUT 180)
 add_dependencies(bench_experience_test gw-learner)
+
+# deploy/cluster.sh up --hosts across three network namespaces on a bridge: bad hosts files,
+# training across hosts, a host cut off and back, a clean down. Needs root (skipped otherwise).
+gwnav_allocate_domain(multihost_domain)
+add_test(NAME multihost_cluster_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_cluster_test.sh)
+set_tests_properties(multihost_cluster_test PROPERTIES
+  LABELS integration TIMEOUT 480 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "GWNAV_TEST_DOMAIN=${multihost_domain};GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml;GWNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GWNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+  ENVIRONMENT_MODIFICATION "${GWNAV_TEST_ENV_MODIFICATION}")
+
+# deploy/slurm/gwnav.sbatch on a one-node Slurm that the test starts (munged, slurmctld, slurmd).
+# Its own label: deploy/test.sh --cluster-tests (or ctest -L slurm) runs it; the default run does not.
+add_test(NAME slurm_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh)
+set_tests_properties(slurm_test PROPERTIES
+  LABELS slurm TIMEOUT 420 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "GWNAV_QOS_PROFILES=${GWNAV_SHARE_DIR}/qos_profiles.xml;GWNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GWNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
+# The same cluster over real ssh: an sshd of the test's own in two of the namespaces. Its own
+# label: deploy/test.sh --cluster-tests runs it (it needs openssh-server); the default run does not.
+gwnav_allocate_domain(multihost_ssh_domain)
+add_test(NAME multihost_ssh_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_ssh_test.sh)
+set_tests_properties(multihost_ssh_test PROPERTIES
+  LABELS ssh TIMEOUT 420 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "GWNAV_TEST_DOMAIN=${multihost_ssh_domain};GWNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GWNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
