@@ -127,7 +127,8 @@ check_hosts() {
 # top of this file). A connection that died without the remote sshd noticing (a network cut)
 # can leave an actor running there: the next start of the same tag stops it first, found by the
 # pid file ${TMPDIR:-/tmp}/gwnav-actor-TAG.pid, which the program removes when its actor ends.
-# The config reaches the actor as an open file whose name is already removed.
+# The config reaches the actor as an open file whose name is already removed. The actor gets
+# SIGTERM once, however many ways the stop arrives: a second one makes it exit at once.
 remote_actor_program='
 bin=$1; config=$2; tag=$3; shift 3
 pidfile="${TMPDIR:-/tmp}/gwnav-actor-$tag.pid"
@@ -149,8 +150,9 @@ exec 3<&0
 "$bin/gw-actor" --config /dev/fd/4 "$@" < /dev/null &
 child=$!
 echo $child > "$pidfile"
-trap "kill -TERM $child 2>/dev/null" TERM HUP INT
-( cat <&3; kill -TERM $child ) > /dev/null 2>&1 &
+sent=""
+trap "[ -z \"\$sent\" ] && sent=1 && kill -TERM $child 2>/dev/null" TERM HUP INT
+( cat <&3; kill -TERM $$ ) > /dev/null 2>&1 &
 watcher=$!
 exec 3<&-
 rc=0

@@ -80,11 +80,13 @@ compgen -G "$run_dir/checkpoints/*.gwck" > /dev/null && mode=(--resume "$run_dir
 learner=$!
 log "learner pid $learner (${mode[0]})"
 
-# Each task runs its actor and restarts it when it dies; SIGTERM (from srun) stops both.
+# Each task runs its actor and restarts it when it dies. Slurm signals every process of a task,
+# the actor included, so the trap only ends the loop: a second SIGTERM from here would make the
+# actor exit at once instead of stopping cleanly (deploy/runtime/shutdown_signal.h).
 actor_loop='
 cfg=$1; shift
 id=$SLURM_PROCID backoff=1 child=""
-trap "stopping=1; [ -n \"\$child\" ] && kill -TERM \$child 2>/dev/null" TERM INT
+trap "stopping=1" TERM INT
 stopping=0
 while [ $stopping -eq 0 ]; do
   started=$(date +%s)
@@ -99,7 +101,7 @@ while [ $stopping -eq 0 ]; do
   backoff=$(( backoff * 2 > 30 ? 30 : backoff * 2 ))
 done'
 srun --overlap --kill-on-bad-exit=0 --ntasks="$actors" --ntasks-per-node="${SLURM_NTASKS_PER_NODE:-1}" \
-  --output="$run_dir/logs/actor-%t.log" \
+  --output="$run_dir/logs/actor-%t.log" --open-mode=append \
   sh -c "$actor_loop" "$bin/gw-actor" "$run_dir/actor_config.pbtxt" "${dds_flags[@]}" &
 actors_step=$!
 actors_step_id=0  # the job's first and only srun step

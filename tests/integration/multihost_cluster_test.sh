@@ -10,6 +10,8 @@
 #   - one actor host's cable is pulled for about 28 s (longer than the DDS lease, so the peers drop each
 #     other): the learner declares its actor lost and keeps training on the others; plugged back,
 #     the actor rejoins and takes part in evaluation rounds again;
+#   - a remote actor whose wrapper died (as a connection that died unnoticed leaves it) is stopped
+#     by the next start of that actor: one actor per id;
 #   - `down` stops every process on every host.
 # Needs root for the namespaces; skipped (exit 77) otherwise. Bounded: every wait has a
 # deadline, and the exit trap deletes the namespaces, which kills whatever still runs in them.
@@ -54,6 +56,16 @@ gw_processes_in() {
   for p in $(ip netns pids "$1" 2>/dev/null); do
     tr '\0' ' ' < "/proc/$p/cmdline" 2>/dev/null | grep -q 'gw-\(actor\|learner\)' &&
       echo "$p $(tr '\0' ' ' < "/proc/$p/cmdline")"
+  done
+  return 0
+}
+# The pids of gw-actor processes for actor $2 in namespace $1 (by comm: the remote wrapper's own
+# command line names gw-actor too).
+actor_pids() {
+  local p
+  for p in $(ip netns pids "$1" 2>/dev/null); do
+    [[ "$(cat "/proc/$p/comm" 2>/dev/null)" == gw-actor ]] &&
+      tr '\0' ' ' < "/proc/$p/cmdline" 2>/dev/null | grep -q -- "--actor-id $2 " && echo "$p"
   done
   return 0
 }
@@ -156,6 +168,22 @@ until tail -n "+$rejoined_at" "$run/logs/learner.log" | grep -q "episodes over 3
   sleep 0.5
 done
 echo "host 2 cut off: training went on ($steps_cut -> $steps_later env steps); it rejoined $rejoin_s s after its link came back"
+
+# ---- a remote actor whose wrapper died: the next start stops the orphan ----------------------
+# What a connection that died unnoticed leaves (its remote shell gone, its actor running on),
+# made on purpose: SIGKILL actor 1's remote wrapper and its stdin watcher, not the actor.
+wrapper=$(cut -d' ' -f1 "$run/cluster/actor-1.pid")
+orphan=$(pgrep -P "$wrapper" -x gw-actor) || fail "no gw-actor under actor 1's remote wrapper"
+watchers=$(pgrep -P "$wrapper" -x sh || true)
+kill -KILL "$wrapper" $watchers $(for w in $watchers; do pgrep -P "$w"; done) 2>/dev/null || true
+wait_for 30 "$run/logs/actor-1.log" "actor $domain-1 of an earlier connection still runs (pid $orphan)" ||
+  fail "the restarted remote actor did not stop the orphan of its dead wrapper"
+deadline=$((SECONDS + 40))
+until ! kill -0 "$orphan" 2>/dev/null && [[ $(actor_pids "$h1" 1 | wc -l) -eq 1 ]]; do
+  (( SECONDS < deadline )) || fail "host 1 does not run exactly one actor 1 after the restart"
+  sleep 0.3
+done
+echo "a dead wrapper's orphan was stopped by the next start; one actor 1 runs"
 
 # ---- down stops every host's processes -------------------------------------------------------
 in_h0 "$repo/deploy/cluster.sh" down --run-dir "$run" > "$tmp/down.log" 2>&1 || fail "down failed"

@@ -7,8 +7,8 @@
 #   - the remote actors run under sshd in their namespaces, join the learner, and their logs
 #     come back over ssh into the run dir;
 #   - an actor killed on its host is restarted over ssh;
-#   - a host cut off until ssh gives up leaves its actor running (its sshd never heard): the
-#     next connection stops that orphan first, so one actor per id runs;
+#   - a host cut off until ssh gives up leaves its actor running (its sshd never heard): once
+#     it is back, the orphan ends and one actor per id runs;
 #   - `down` stops them on their hosts (their stdin ends over the connection).
 # Needs root and sshd (deploy/setup.sh --cluster-tests); skipped (exit 77) otherwise.
 # CTest label "ssh": deploy/test.sh --cluster-tests runs it, the default run does not.
@@ -77,6 +77,7 @@ CONF
     -E "$tmp/sshd-$i.log" &
 done
 export GWNAV_REMOTE_SHELL="ssh -i $tmp/client_key -o BatchMode=yes -o ConnectTimeout=5 \
+-o ServerAliveInterval=5 -o ServerAliveCountMax=3 \
 -o StrictHostKeyChecking=no -o UserKnownHostsFile=/dev/null -o LogLevel=ERROR"
 deadline=$((SECONDS + 20))
 until ip netns exec "${netns_names[0]}" $GWNAV_REMOTE_SHELL 10.77.0.3 true 2>/dev/null; do
@@ -129,21 +130,24 @@ new=$(actor_pids_in "${netns_names[2]}")
 [[ -n "$new" && "$new" != "$old" ]] || fail "no new gw-actor in host 2"
 
 # Host 1 cut off longer than ssh's keep-alive (3 x 5 s): the local ssh gives up, but the remote
-# sshd never hears of it and its actor runs on. Once the cable is back, the supervisor's new
-# connection stops that orphan before it starts the new actor: one actor 1, not two.
+# sshd never hears of it and its actor runs on. Once the cable is back, either the old session
+# learns it is dead (the server's retransmission meets a reset) and its wrapper stops the actor,
+# or the supervisor's new connection stops the orphan first (pid file; the netns test forces
+# that path). Either way: the orphan ends and one actor 1 runs, not two.
 orphan=$(actor_pids_in "${netns_names[1]}")
 netns_cut 1
 wait_for 40 "$tmp/up.log" "actor-1 (pid [0-9]*) ended" || fail "ssh to the cut host did not give up"
 kill -0 $orphan 2>/dev/null || fail "the cut host's actor did not run on (the test would prove nothing)"
 netns_mend 1
-wait_for 90 "$run/logs/actor-1.log" "actor $domain-1 of an earlier connection still runs (pid $orphan)" ||
-  fail "the new connection did not find the orphaned actor"
-deadline=$((SECONDS + 60))
+deadline=$((SECONDS + 120))
 until ! kill -0 $orphan 2>/dev/null && [[ $(actor_pids_in "${netns_names[1]}" | wc -l) -eq 1 ]]; do
   (( SECONDS < deadline )) || fail "host 1 runs $(actor_pids_in "${netns_names[1]}" | wc -l) actors, not one"
   sleep 0.3
 done
-echo "the orphan of a dead connection was stopped; one actor 1 runs"
+how="its old session ended it"
+grep -q "actor $domain-1 of an earlier connection still runs (pid $orphan)" "$run/logs/actor-1.log" &&
+  how="the new connection stopped it"
+echo "the orphan of a dead connection is gone ($how); one actor 1 runs"
 
 ip netns exec "${netns_names[0]}" "$repo/deploy/cluster.sh" down --run-dir "$run" > "$tmp/down.log" 2>&1 ||
   fail "down failed"

@@ -35,7 +35,8 @@ cleanup() {
 trap cleanup EXIT
 fail() {
   echo "FAIL: $*" >&2
-  for f in "$tmp"/slurmctld.log "$tmp"/slurmd.log "$tmp"/job-*.log "$tmp"/run-*/logs/learner.log; do
+  for f in "$tmp"/slurmctld.log "$tmp"/slurmd.log "$tmp"/job-*.log "$tmp"/run-*/logs/learner.log \
+           "$tmp"/run-*/logs/actor-*.log; do
     [[ -f "$f" ]] && { echo "--- $f (tail)" >&2; tail -n 25 "$f" >&2; }
   done
   exit 1
