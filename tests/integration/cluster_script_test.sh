@@ -9,6 +9,7 @@
 set -euo pipefail
 
 repo=${GWNAV_SOURCE_DIR:?GWNAV_SOURCE_DIR not set}
+source "$repo/tests/support/script_helpers.sh"  # quick_config, wait_for
 bin=${GWNAV_BIN_DIR:-$repo/build/bin}
 domain=${GWNAV_TEST_DOMAIN:?GWNAV_TEST_DOMAIN not set}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/gwnav_cluster_script.XXXXXX")
@@ -26,22 +27,9 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; echo "--- up.log" >&2; cat "$tmp/up.log" >&2 || true; exit 1; }
-wait_for() {  # wait_for SECONDS FILE TEXT
-  local deadline=$((SECONDS + $1))
-  while (( SECONDS < deadline )); do grep -q -- "$3" "$2" 2>/dev/null && return 0; sleep 0.2; done
-  return 1
-}
 
-small() {
-  sed -e 's/^\(  max_episode_steps:\) 300/\1 30/' \
-      -e 's/hidden_units: \[256, 256, 256\]/hidden_units: [32, 32]/' \
-      -e 's/^\(  min_size_to_sample:\) [0-9]*/\1 100/' \
-      -e 's/^\(  every_training_episodes:\) [0-9]*/\1 6/' \
-      -e 's/^\(  episodes:\) [0-9]*/\1 6/' \
-      -e 's/^\(  every_s:\) [0-9]*/\1 2/' "$1"
-}
-small "$repo/deploy/config/learner.pbtxt" > "$tmp/learner.pbtxt"
-small "$repo/deploy/config/actor_worker.pbtxt" > "$tmp/actor.pbtxt"
+quick_config "$repo/deploy/config/learner.pbtxt" > "$tmp/learner.pbtxt"
+quick_config "$repo/deploy/config/actor_worker.pbtxt" > "$tmp/actor.pbtxt"
 
 # A flag at the end without its value: exit 2 naming it.
 rc=0; "$repo/deploy/cluster.sh" up --actors > "$tmp/usage.txt" 2>&1 || rc=$?

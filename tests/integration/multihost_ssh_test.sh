@@ -15,6 +15,7 @@
 set -euo pipefail
 
 repo=${GWNAV_SOURCE_DIR:?GWNAV_SOURCE_DIR not set}
+source "$repo/tests/support/script_helpers.sh"  # quick_config, wait_for
 bin=${GWNAV_BIN_DIR:-$repo/build/bin}
 domain=${GWNAV_TEST_DOMAIN:?GWNAV_TEST_DOMAIN not set}
 [[ $(id -u) -eq 0 ]] || { echo "SKIP: network namespaces need root"; exit 77; }
@@ -38,14 +39,6 @@ fail() {
     [[ -f "$f" ]] && { echo "--- $f (tail)" >&2; tail -n 30 "$f" >&2; }
   done
   exit 1
-}
-wait_for() {  # wait_for SECONDS FILE PATTERN [COUNT]
-  local deadline=$((SECONDS + $1))
-  while (( SECONDS < deadline )); do
-    (( $(grep -c -- "$3" "$2" 2>/dev/null || true) >= ${4:-1} )) && return 0
-    sleep 0.3
-  done
-  return 1
 }
 actor_pids_in() {  # the gw-actor pids running in namespace $1
   local p
@@ -84,16 +77,8 @@ until ip netns exec "${netns_names[0]}" $GWNAV_REMOTE_SHELL 10.77.0.3 true 2>/de
   (( SECONDS < deadline )) || fail "sshd in host 2 does not answer"; sleep 0.3
 done
 
-small() {
-  sed -e 's/^\(  max_episode_steps:\) 300/\1 30/' \
-      -e 's/hidden_units: \[256, 256, 256\]/hidden_units: [32, 32]/' \
-      -e 's/^\(  min_size_to_sample:\) [0-9]*/\1 100/' \
-      -e 's/^\(  every_training_episodes:\) [0-9]*/\1 6/' \
-      -e 's/^\(  episodes:\) [0-9]*/\1 6/' \
-      -e 's/^\(  every_s:\) [0-9]*/\1 2/' "$1"
-}
-small "$repo/deploy/config/learner.pbtxt" > "$tmp/learner.pbtxt"
-small "$repo/deploy/config/actor_worker.pbtxt" > "$tmp/actor.pbtxt"
+quick_config "$repo/deploy/config/learner.pbtxt" > "$tmp/learner.pbtxt"
+quick_config "$repo/deploy/config/actor_worker.pbtxt" > "$tmp/actor.pbtxt"
 cluster_up() {  # cluster_up HOSTS_FILE LOG RUN_DIR
   ip netns exec "${netns_names[0]}" "$repo/deploy/cluster.sh" up --hosts "$1" \
     --config "$tmp/learner.pbtxt" --actor-config "$tmp/actor.pbtxt" --domain "$domain" \

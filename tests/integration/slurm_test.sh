@@ -12,6 +12,7 @@
 set -euo pipefail
 
 repo=${GWNAV_SOURCE_DIR:?GWNAV_SOURCE_DIR not set}
+source "$repo/tests/support/script_helpers.sh"  # quick_config, wait_for
 bin=${GWNAV_BIN_DIR:-$repo/build/bin}
 [[ $(id -u) -eq 0 ]] || { echo "SKIP: the test's slurmd and munged run as root"; exit 77; }
 for exe in munged slurmctld slurmd sbatch; do
@@ -93,16 +94,8 @@ done
 echo "one-node Slurm up ($node, ports $base_port-$((base_port + 1)))"
 
 # ---- jobs ------------------------------------------------------------------------------------
-small() {
-  sed -e 's/^\(  max_episode_steps:\) 300/\1 30/' \
-      -e 's/hidden_units: \[256, 256, 256\]/hidden_units: [32, 32]/' \
-      -e 's/^\(  min_size_to_sample:\) [0-9]*/\1 100/' \
-      -e 's/^\(  every_training_episodes:\) [0-9]*/\1 6/' \
-      -e 's/^\(  episodes:\) [0-9]*/\1 6/' \
-      -e 's/^\(  every_s:\) [0-9]*/\1 2/' "$1"
-}
-small "$repo/deploy/config/learner.pbtxt" > "$tmp/learner.pbtxt"
-small "$repo/deploy/config/actor_worker.pbtxt" > "$tmp/actor.pbtxt"
+quick_config "$repo/deploy/config/learner.pbtxt" > "$tmp/learner.pbtxt"
+quick_config "$repo/deploy/config/actor_worker.pbtxt" > "$tmp/actor.pbtxt"
 submit() {  # submit NAME: prints the job id
   sbatch --parsable --nodes=1 --ntasks-per-node=2 --time=10 --chdir="$tmp" \
     --output="$tmp/job-$1.log" --export="ALL,GWNAV_ROOT=$repo,GWNAV_BIN_DIR=$bin" \
