@@ -225,6 +225,32 @@ double CommandLine::GetDouble(const std::string& name) const {
   return value;
 }
 
+bool SplitCommaList(std::string_view text, std::vector<std::string>* out) {
+  out->clear();
+  if (text.find_first_not_of(" \t") == std::string_view::npos) return true;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    std::string_view entry = text.substr(start, comma - start);
+    const size_t first = entry.find_first_not_of(" \t");
+    if (first == std::string_view::npos) return false;
+    entry = entry.substr(first, entry.find_last_not_of(" \t") - first + 1);
+    out->emplace_back(entry);
+    if (comma == text.size()) return true;
+    start = comma + 1;
+  }
+}
+
+std::vector<std::string> CommandLine::GetList(const std::string& name) const {
+  const std::string text = Get(name);
+  std::vector<std::string> items;
+  if (!SplitCommaList(text, &items)) {
+    throw UsageError(
+        Concat("--", name, " expects A,B,... without empty entries, got '", text, "'"));
+  }
+  return items;
+}
+
 bool CommandLine::GetSwitch(const std::string& name) const {
   const Impl::Flag& flag = impl_->Find(name);
   if (!flag.value_name.empty()) throw std::logic_error(Concat("flag --", name, " is not a switch"));

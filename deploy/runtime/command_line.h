@@ -15,6 +15,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gw::deploy {
@@ -23,6 +24,10 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// "a, b ,c" -> {"a", "b", "c"}: split on commas, blanks around each entry dropped; "" -> {}.
+// Returns false, with *out unspecified, when an entry is empty ("a,,b", "a,").
+bool SplitCommaList(std::string_view text, std::vector<std::string>* out);
 
 class CommandLine {
  public:
@@ -59,6 +64,8 @@ class CommandLine {
   int64_t GetInt(const std::string& name, int64_t min, int64_t max) const;
   double GetDouble(const std::string& name) const;
   bool GetSwitch(const std::string& name) const;
+  // A comma-separated flag (SplitCommaList); {} when it is empty, a UsageError for an empty entry.
+  std::vector<std::string> GetList(const std::string& name) const;
   const std::vector<std::string>& positional() const;
 
   // Help for the command the user asked about: the subcommand's after "SUB --help".

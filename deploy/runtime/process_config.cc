@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "deploy/runtime/logging.h"
 #include "idl/config/dds.pb.h"
@@ -73,13 +72,7 @@ ConfigAction LoadProcessConfig(const CommandLine& cli, const std::string& role, 
     if (cli.IsSet("dds-peers")) {
       // Split only; the participant checks each address when it starts.
       dds->clear_peer_addresses();
-      std::istringstream list(cli.Get("dds-peers"));
-      for (std::string peer; std::getline(list, peer, ',');) {
-        peer.erase(0, peer.find_first_not_of(' '));
-        peer.erase(peer.find_last_not_of(' ') + 1);
-        if (peer.empty()) throw UsageError("--dds-peers expects A,B,... without empty entries");
-        dds->add_peer_addresses(peer);
-      }
+      for (const std::string& peer : cli.GetList("dds-peers")) dds->add_peer_addresses(peer);
       if (dds->peer_addresses().empty()) throw UsageError("--dds-peers expects A,B,...");
     }
     if (cli.IsSet("dds-address")) dds->set_host_address(cli.Get("dds-address"));

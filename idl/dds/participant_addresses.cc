@@ -7,18 +7,12 @@
 #include <algorithm>
 #include <memory>
 
+#include "deploy/runtime/command_line.h"
 #include "idl/dds/participant.h"
 
 namespace gw::dds {
 
 namespace {
-
-std::string Trim(std::string_view text) {
-  const auto begin = text.find_first_not_of(" \t");
-  if (begin == std::string_view::npos) return {};
-  const auto end = text.find_last_not_of(" \t");
-  return std::string(text.substr(begin, end - begin + 1));
-}
 
 std::string Join(const std::vector<std::string>& items) {
   std::string text;
@@ -33,16 +27,9 @@ std::string Join(const std::vector<std::string>& items) {
 
 std::vector<std::string> ParsePeerList(std::string_view list) {
   std::vector<std::string> peers;
-  size_t start = 0;
-  while (start <= list.size()) {
-    const size_t comma = std::min(list.find(',', start), list.size());
-    std::string entry = Trim(list.substr(start, comma - start));
-    if (entry.empty()) {
-      throw DdsError("DDS peer list '" + std::string(list) +
-                     "' has an empty entry (expected comma-separated IPv4 addresses)");
-    }
-    peers.push_back(std::move(entry));
-    start = comma + 1;
+  if (!gw::deploy::SplitCommaList(list, &peers) || peers.empty()) {
+    throw DdsError("DDS peer list '" + std::string(list) +
+                   "' has an empty entry (expected comma-separated IPv4 addresses)");
   }
   return peers;
 }

@@ -307,17 +307,9 @@ int main(int argc, char** argv) {
 
     std::map<std::string, ChunkFigures> chunks;
     std::map<std::string, WeightsFigures> weights;
-    const auto split = [](const std::string& list) {
-      std::vector<std::string> items;
-      std::istringstream in(list);
-      for (std::string item; std::getline(in, item, ',');) {
-        if (!item.empty()) items.push_back(item);
-      }
-      return items;
-    };
-    std::vector<std::string> transports = split(cli.Get("transports"));
+    std::vector<std::string> transports = cli.GetList("transports");
     if (transports.empty()) throw gw::deploy::UsageError("--transports expects A,B,...");
-    g_child_netns = split(cli.Get("child-netns"));
+    g_child_netns = cli.GetList("child-netns");
     if (!g_security_dir.empty()) transports.push_back("secure");
     for (const std::string& transport : transports) {
       spdlog::info("EpisodeChunk: {} writers -> 1 reader over '{}' ({} s window)", writers,

@@ -198,3 +198,34 @@ TEST(CommandLine, HelpAfterASubcommandIsThatSubcommandsHelp) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CommaList, SplitsTrimsAndRefusesEmptyEntries) {
+  std::vector<std::string> items;
+  ASSERT_TRUE(gw::deploy::SplitCommaList("a, b ,\tc", &items));
+  EXPECT_EQ(items, (std::vector<std::string>{"a", "b", "c"}));
+  ASSERT_TRUE(gw::deploy::SplitCommaList("  ", &items));
+  EXPECT_TRUE(items.empty());
+  EXPECT_FALSE(gw::deploy::SplitCommaList("a,,b", &items));
+  EXPECT_FALSE(gw::deploy::SplitCommaList("a,", &items));
+  EXPECT_FALSE(gw::deploy::SplitCommaList(",a", &items));
+}
+
+TEST(CommaList, AListFlagNamesItselfWhenAnEntryIsEmpty) {
+  CommandLine cli = Make();
+  const char* argv[] = {"prog", "--name", "x, y"};
+  ASSERT_TRUE(Parse(cli, argv));
+  EXPECT_EQ(cli.GetList("name"), (std::vector<std::string>{"x", "y"}));
+  CommandLine bad = Make();
+  const char* bad_argv[] = {"prog", "--name", "x,,y"};
+  ASSERT_TRUE(Parse(bad, bad_argv));
+  try {
+    bad.GetList("name");
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()), "--name expects A,B,... without empty entries, got 'x,,y'");
+  }
+}
+
+}  // namespace

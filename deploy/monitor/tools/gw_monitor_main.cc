@@ -30,7 +30,6 @@
 #include "deploy/runtime/shutdown_signal.h"
 #include "idl/config/config_loader.h"
 #include "idl/dds/participant.h"
-#include "idl/dds/participant_addresses.h"
 
 namespace {
 
@@ -158,7 +157,10 @@ int main(int argc, char** argv) {
     po.name = "monitor:" + std::to_string(::getpid());
     po.role = "monitor";
     po.security_dir = cli.Get("security-dir");
-    if (cli.IsSet("dds-peers")) po.peer_addresses = gw::dds::ParsePeerList(cli.Get("dds-peers"));
+    po.peer_addresses = cli.GetList("dds-peers");
+    if (cli.IsSet("dds-peers") && po.peer_addresses.empty()) {
+      throw gw::deploy::UsageError("--dds-peers expects A,B,...");
+    }
     po.host_address = cli.Get("dds-address");
     gw::dds::Participant participant(po);
     if (cli.subcommand() == "list") return gw::monitor::ListVerb(participant, options, std::cout);
