@@ -34,8 +34,21 @@
   docs/architecture.md, section 5; the table in idl/dds/topics.cc maps each type to them.
   data_sharing is OFF everywhere: our types are unbounded, so Fast DDS could not use it anyway,
   and saying so keeps behaviour explicit.
+
+  Intra-process delivery is off: a writer and a reader in one process talk over the same
+  transport as two processes do. Fast DDS 2.9.1 delivers in-process samples by calling the
+  reader directly, and when that reader's KEEP_ALL history is full (EpisodeChunk's 64 untaken
+  chunks) the writer's sample is neither stored nor acknowledged: the writer then blocks for
+  its whole max_blocking_time (1 s). Measured with the old ingest_bench (writer and reader in
+  one process, 300-step chunks): 15-37 chunks/s, write() timing out about once a second, against
+  1,070-1,145 chunks/s with intra-process delivery off. No gwnav process needs the in-process
+  path (actors, learner, tracker, manipulator and testbench each write topics they do not read),
+  and tests that put both ends in one process now see what deployed processes see.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
@@ -209,6 +222,15 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <!-- Acknowledge at once. The default 5 ms wait before answering a heartbeat paced each
+           writer: 8 unacknowledged chunks per acknowledgement round trip, 1,190-1,205 chunks/s
+           from one writer process (ingest_bench, 3 runs) while the learner idled. Answering at
+           once: 7,004-8,478. With 15 writers on 2 cores, where the CPU is the limit, it costs
+           about a fifth (ingest_bench 813-844 k against 840-1,180 k transitions/s; README,
+           Benchmarks), still far above what training takes. -->
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- ===== PolicyWeights: learner -> actors, testbench. The newest one only, and a reader
