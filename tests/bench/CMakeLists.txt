@@ -13,7 +13,7 @@ target_link_libraries(learner_bench PRIVATE learner runtime)
 target_compile_options(learner_bench PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(ingest_bench ingest_bench.cc)
-target_link_libraries(ingest_bench PRIVATE learner runtime)
+target_link_libraries(ingest_bench PRIVATE learner runtime gwnav_test_support)
 target_compile_options(ingest_bench PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(tracker_bench tracker_bench.cc)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # What a monitor costs the writers it reads (gw-monitor reads best effort, so the answer should
 # be "nothing but its CPU"). Two measurements, each alternating without and with monitors:
-#   ingest_bench   chunks/s of one writer into the learner's ingest, alone and with
+#   ingest_bench   chunks/s of one writer process into the learner's ingest, alone and with
 #                  `gw-monitor hz EpisodeChunk` and `gw-monitor echo EpisodeChunk` on its domain
 #   cluster        env steps/s of a cluster (deploy/cluster.sh, default 15 actors) in --pairs
 #                  pairs of phases of --phase-s seconds, each without, then with monitors
@@ -61,7 +61,7 @@ for ((round = 1; round <= rounds; round++)); do
       start_monitors "$domain" "hz EpisodeChunk" "echo EpisodeChunk --field chunk_seq"
       sleep 2
     fi
-    line=$("$bin_dir/ingest_bench" --seconds 10 --domain "$domain" | tail -1)
+    line=$("$bin_dir/ingest_bench" --writers 1 --updates off --seconds 10 --domain "$domain" | tail -1)
     [[ $with == yes ]] && stop_monitors
     echo "ingest_bench round $round, monitors $with: $line"
   done
