@@ -273,11 +273,7 @@ bool ActorNode::Send(const gw::learner::Episode& e) {
                                 &next_chunk_seq_, o_.config.max_chunk_bytes());
   for (const wire::EpisodeChunk& chunk : chunks) {
     // A reliable writer that cannot deliver (the learner's reader is full: its rate limiter
-    // holds us back) returns false after max_blocking_time without keeping the sample. Fast
-    // DDS 2.9.1 also returns false, at once, when a write that waited for an acknowledgement
-    // gets it (up to one chunk in eight when the learner takes as fast as we write: see
-    // ingest_bench's writer_refused_writes); the retry then goes through. Neither case spins:
-    // each failed write waited for the learner.
+    // holds us back) returns false after max_blocking_time without keeping the sample.
     while (!chunk_writer_.Write(chunk)) {
       if (stop_ || chunk_writer_.MatchedReaders() == 0) return false;
     }

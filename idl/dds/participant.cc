@@ -419,6 +419,7 @@ struct UntypedWriter::Impl {
   std::shared_ptr<detail::ParticipantCore> core;
   fdds::DataWriter* writer = nullptr;
   WriterListener listener;
+  std::chrono::nanoseconds max_blocking{0};  // the profile's reliability max_blocking_time
 
   ~Impl() {
     if (!writer) return;
@@ -433,7 +434,20 @@ UntypedWriter& UntypedWriter::operator=(UntypedWriter&&) noexcept = default;
 UntypedWriter::~UntypedWriter() = default;
 
 bool UntypedWriter::Write(const void* sample) {
-  return impl_->writer->write(const_cast<void*>(sample));
+  // Fast DDS 2.9.1's KEEP_ALL writer that has to wait for an acknowledgement to free a slot
+  // returns RETCODE_TIMEOUT the moment the acknowledgement comes, long before
+  // max_blocking_time (measured: after 0.1-6 ms, once per 8 chunks of a flooded EpisodeChunk
+  // writer); the next attempt goes through. Retried here until max_blocking_time has passed,
+  // so false means what it says: the readers held the writer back that long. Each attempt
+  // waits for an acknowledgement or the deadline, so this does not spin.
+  const auto deadline = std::chrono::steady_clock::now() + impl_->max_blocking;
+  while (true) {
+    const ReturnCode_t rc = impl_->writer->write(const_cast<void*>(sample), fdds::HANDLE_NIL);
+    if (rc == ReturnCode_t::RETCODE_OK) return true;
+    if (rc != ReturnCode_t::RETCODE_TIMEOUT || std::chrono::steady_clock::now() >= deadline) {
+      return false;
+    }
+  }
 }
 int UntypedWriter::MatchedReaders() const {
   std::lock_guard lock(impl_->listener.mutex);
@@ -619,6 +633,9 @@ UntypedWriter Participant::MakeUntypedWriter(const TopicDescriptor& descriptor,
     throw DdsError("could not create a DDS writer on '" + topic->get_name() + "' with profile '" +
                    profile_name + "'" + AccessHint(*core_, "publish"));
   }
+  const auto& blocking = probe.reliability().max_blocking_time;
+  impl->max_blocking =
+      std::chrono::seconds(blocking.seconds) + std::chrono::nanoseconds(blocking.nanosec);
   return UntypedWriter(std::move(impl));
 }
 

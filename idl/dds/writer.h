@@ -2,9 +2,8 @@
 //
 // Write() returns false when a reliable writer could not deliver within its profile's
 // max_blocking_time (a full reader history): the caller decides whether to drop or retry.
-// A KEEP_ALL writer of Fast DDS 2.9.1 also returns false at once when a write that had to wait
-// for an acknowledgement receives it; the next write of the same sample goes through
-// (tests/idl/in_process_delivery_test.cc lives with it).
+// (Fast DDS 2.9.1 alone also refuses a KEEP_ALL write the moment an acknowledgement it waited
+// for arrives; Write() retries those until max_blocking_time, so false keeps its meaning.)
 // Every writer has a listener attached (Fast DDS 2.9.1 dereferences a null one on a missed
 // deadline) that counts matches and missed deadlines without taking locks of ours.
 // Thread-safety: Write() may be called from several threads; the object itself is move-only.

@@ -223,10 +223,10 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <!-- Acknowledge at once. The default 5 ms wait before answering a heartbeat paced each
-           writer: 8 unacknowledged chunks per acknowledgement round trip, 1,190-1,205 chunks/s
+           writer: 8 unacknowledged chunks per acknowledgement round trip, 1,269-1,307 chunks/s
            from one writer process (ingest_bench, 3 runs) while the learner idled. Answering at
-           once: 7,004-8,478. With 15 writers on 2 cores, where the CPU is the limit, it costs
-           about a fifth (ingest_bench 813-844 k against 840-1,180 k transitions/s; README,
+           once: 9,456-11,159. With 15 writers on 2 cores, where the CPU is the limit, it costs
+           about a fifth (ingest_bench median 1.75 M against 2.18 M transitions/s; README,
            Benchmarks), still far above what training takes. -->
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>

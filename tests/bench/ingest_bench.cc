@@ -144,7 +144,7 @@ struct CaseFigures {
   int64_t chunks = 0, transitions = 0, refused = 0, updates_done = 0;
   double take_s = 0, assemble_s = 0, ingest_s = 0, update_s = 0;
   double writer_write_us = 0;         // mean over the writers of time in write() per written chunk
-  int64_t writer_refused_writes = 0;  // write() calls that returned false, all writers
+  int64_t writer_refused_writes = 0;  // write() calls that gave up after max_blocking_time
   int writers_reported = 0;
 };
 

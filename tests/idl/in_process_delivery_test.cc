@@ -1,7 +1,10 @@
 // A writer and a reader in one process behave as two processes do: a reliable KEEP_ALL reader
-// whose history is full holds the writer back only until the reader takes again. (Fast DDS
-// 2.9.1's intra-process delivery lost the writer's acknowledgement instead, so each stall cost a
-// whole max_blocking_time; qos_profiles.xml turns it off and says why.)
+// whose history is full holds the writer back only until the reader takes again, and Write()
+// does not report a failure it did not have. Fast DDS 2.9.1 breaks both on its own: its
+// intra-process delivery loses the writer's acknowledgement when the reader is full, so the
+// writer stands still for a whole max_blocking_time (qos_profiles.xml turns it off), and its
+// KEEP_ALL writer refuses a write the moment an acknowledgement it waited for comes
+// (UntypedWriter::Write retries those).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -27,25 +30,20 @@ TEST(InProcessDelivery, AFullKeepAllReaderOnlyHoldsTheWriterUntilItTakesAgain) {
   ASSERT_TRUE(writer.WaitForMatchedReaders(1, 10s));
   ASSERT_TRUE(reader.WaitForMatchedWriters(1, 10s));
 
-  // Three times the reader's 64-chunk history, of full 300-step chunks. A write may return
-  // false without having stalled: 2.9.1's KEEP_ALL writer that waited for an acknowledgement
-  // refuses the sample the moment the acknowledgement comes (about one write in eight here),
-  // and the next write of the same chunk goes through. A writer that is stuck fails the same
-  // chunk again and again, a whole max_blocking_time (1 s) each time.
+  // Three times the reader's 64-chunk history, of full 300-step chunks. Write() returns false
+  // only after max_blocking_time (1 s) without progress: a writer stuck behind a reader that
+  // takes again.
   constexpr uint64_t kChunks = 192;
-  constexpr int kStuck = 3;  // failed writes in a row of one chunk
-  std::atomic<int> failures_in_a_row{0};
-  std::atomic<uint64_t> stuck_at{kChunks};
+  std::atomic<int> failed_writes{0};
+  std::atomic<uint64_t> failed_at{kChunks};
   std::thread writing([&] {
     wire::EpisodeChunk chunk = gw::testing::MakeEpisodeChunk(7, 300);
-    for (uint64_t seq = 0; seq < kChunks;) {
+    for (uint64_t seq = 0; seq < kChunks && failed_writes < 3;) {
       chunk.chunk_seq(seq);
       if (writer.Write(chunk)) {
         ++seq;
-        failures_in_a_row = 0;
-      } else if (++failures_in_a_row == kStuck) {
-        stuck_at = seq;
-        return;
+      } else if (failed_writes++ == 0) {
+        failed_at = seq;
       }
     }
   });
@@ -54,7 +52,7 @@ TEST(InProcessDelivery, AFullKeepAllReaderOnlyHoldsTheWriterUntilItTakesAgain) {
   uint64_t received = 0;
   bool in_order = true;
   const auto give_up = Clock::now() + 30s;
-  while (received < kChunks && stuck_at == kChunks && Clock::now() < give_up) {
+  while (received < kChunks && failed_writes < 3 && Clock::now() < give_up) {
     reader.WaitForData(50ms);
     while (auto chunk = reader.TakeNext()) {
       in_order = in_order && chunk->chunk_seq() == received;
@@ -62,8 +60,8 @@ TEST(InProcessDelivery, AFullKeepAllReaderOnlyHoldsTheWriterUntilItTakesAgain) {
     }
   }
   writing.join();
-  EXPECT_EQ(stuck_at, kChunks) << "the writer failed chunk " << stuck_at << " " << kStuck
-                               << " times in a row while the reader was taking";
+  EXPECT_EQ(failed_writes, 0) << "write() gave up at chunk " << failed_at
+                              << " while the reader was taking";
   EXPECT_EQ(received, kChunks);
   EXPECT_TRUE(in_order);
 }
