@@ -1,6 +1,7 @@
-// sim_bench: control steps per second of the guidewire simulator on one core, on the built-in
-// porcine liver model with the wire pushed past the trifurcation and pressing on the walls,
-// under random and "wiggle" actions. Prints one JSON object.
+// sim_bench: control steps per second of the guidewire simulator on one core, on the task's
+// vessel (the default config's: the built-in porcine_liver_v2; --vessel picks another) with the
+// wire pushed past the trifurcation and pressing on the walls, under random and "wiggle"
+// actions. Prints one JSON object.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -11,7 +12,7 @@
 #include "deploy/runtime/process_config.h"
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
-#include "sim_core/anatomy/porcine_liver.h"
+#include "sim_core/anatomy/vessel_file.h"
 #include "sim_core/physics/simulator.h"
 
 namespace {
@@ -73,8 +74,9 @@ std::string Json(const Figures& f) {
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("sim_bench", "Guidewire simulator speed on the porcine liver model.");
   cli.AddFlag("steps", "N", "control steps per action source", "3000");
-  cli.AddFlag("config", "FILE", "actor config whose sim block is used",
+  cli.AddFlag("config", "FILE", "actor config whose sim block and vessel are used",
               gw::deploy::DefaultConfigPath("actor_worker"));
+  cli.AddFlag("vessel", "NAME|FILE", "vessel model instead of the config's task.vessel");
   try {
     if (!cli.Parse(argc, argv)) {
       std::cout << cli.Usage();
@@ -84,7 +86,9 @@ int main(int argc, char** argv) {
     gw::config::LoadConfigFile(cli.Get("config"), &actor);
     const double period_s = 1.0 / actor.task().control_frequency_hz();
     const int steps = static_cast<int>(cli.GetInt("steps", 1, 10000000));
-    const gw::sim::VesselTree liver(gw::sim::PorcineLiverV1());
+    const std::string vessel_name =
+        cli.Get("vessel").empty() ? actor.task().vessel() : cli.Get("vessel");
+    const gw::sim::VesselTree liver = gw::sim::LoadVessel(vessel_name);
     std::mt19937_64 rng(1);
     auto uniform = [&](double lo, double hi) {
       return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
@@ -118,14 +122,14 @@ int main(int argc, char** argv) {
                     f.steps_per_s);
       solvers += item;
     }
-    std::printf("{\"vessel\": \"porcine_liver_v1\", \"wire\": \"%s\", \"substeps\": %d,\n"
-                " \"control_steps_per_s\": %.1f, \"real_time_factor\": %.1f,\n"
-                " \"random\": %s,\n \"wiggle\": %s,\n"
-                " \"control_steps_per_s_by_solver\": {%s}}\n",
-                actor.sim().wire().name().c_str(),
-                actor.sim().stepper().substeps_per_control_step(),
-                random.steps_per_s, random.real_time_factor, Json(random).c_str(),
-                Json(wiggle).c_str(), solvers.c_str());
+    std::printf(
+        "{\"vessel\": \"%s\", \"wire\": \"%s\", \"substeps\": %d,\n"
+        " \"control_steps_per_s\": %.1f, \"real_time_factor\": %.1f,\n"
+        " \"random\": %s,\n \"wiggle\": %s,\n"
+        " \"control_steps_per_s_by_solver\": {%s}}\n",
+        vessel_name.c_str(), actor.sim().wire().name().c_str(),
+        actor.sim().stepper().substeps_per_control_step(), random.steps_per_s,
+        random.real_time_factor, Json(random).c_str(), Json(wiggle).c_str(), solvers.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "sim_bench: " << e.what() << "\n";
