@@ -33,7 +33,16 @@ void RunningNormalizer::Update(const Eigen::Ref<const MatrixF>& samples) {
 }
 
 void RunningNormalizer::Recompute() {
-  const double n = std::max(stats_.count, 1.0);
+  // No statistics yet: the identity, as the HER baseline starts. The epsilon floor of an empty
+  // count divided every input by epsilon instead, so the untrained policy published before any
+  // data saw nearly every input clipped at +-clip.
+  if (stats_.count <= 0) {
+    mean_.setZero();
+    std_.setOnes();
+    inv_std_.setOnes();
+    return;
+  }
+  const double n = stats_.count;
   for (int i = 0; i < dim(); ++i) {
     const double mean = stats_.sum[i] / n;
     const double var = std::max(stats_.sum_squares[i] / n - mean * mean, 0.0);

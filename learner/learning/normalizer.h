@@ -1,7 +1,8 @@
 // RunningNormalizer: per-component running mean and standard deviation of the inputs, and
 // x_n = clip((x - mean) / max(std, epsilon), -clip, clip), as in the HER baseline (Andrychowicz
 // et al. 2017; OpenAI baselines' Normalizer). Sums are kept in double so millions of updates do
-// not lose precision; mean/std are recomputed after each Update().
+// not lose precision; mean/std are recomputed after each Update(). Before the first sample it is
+// the identity (mean 0, std 1), as in the baseline.
 // Thread safety: none; the learner owns one per input kind, actors get copies of the stats.
 #pragma once
 

@@ -1,6 +1,7 @@
 // RunningNormalizer against a two-pass mean and standard deviation of the same samples, fed in
 // uneven batches with a large offset (where a naive single-pass float sum would lose digits),
-// and the normalised values against (x - mean) / std, clipped.
+// and the normalised values against (x - mean) / std, clipped; before any sample the identity,
+// so the untrained first policy sees its inputs as they are.
 #include "learner/learning/normalizer.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,9 @@
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include "learner/learning/learner.h"
+#include "tests/learner/learner_test_config.h"
 
 namespace gw::learner {
 namespace {
@@ -69,6 +73,36 @@ TEST(RunningNormalizer, ConstantInputsGetTheEpsilonFloor) {
   normalizer.Update(MatrixF::Constant(1, 10, 4.0f));
   EXPECT_FLOAT_EQ(normalizer.mean()[0], 4.0f);
   EXPECT_FLOAT_EQ(normalizer.std()[0], 0.01f);
+}
+
+TEST(RunningNormalizer, WithoutSamplesItIsTheIdentity) {
+  RunningNormalizer fresh(3, 5.0, 0.01);
+  MatrixF x(3, 2);
+  x << -1.0f, 1.0f, 0.25f, -0.5f, 0.9f, 0.0f;
+  MatrixF out(3, 2);
+  fresh.Normalize(x, out);
+  EXPECT_EQ(out, x) << "inputs in [-1, 1] pass unchanged, none clipped at +-5";
+  // A checkpoint of a learner that never saw data restores to the same.
+  RunningNormalizer restored(3, 5.0, 0.01);
+  restored.Update(MatrixF::Constant(3, 4, 2.0f));
+  restored.set_stats(fresh.stats());
+  restored.Normalize(x, out);
+  EXPECT_EQ(out, x);
+}
+
+TEST(RunningNormalizer, TheLearnersVersionZeroPolicyDoesNotClipItsInputs) {
+  const gw::config::LearnerConfig config = gw::testing::DefaultLearnerConfig();
+  const EpisodeDims dims = TaskEpisodeDims(config.task());
+  VectorF low, high;
+  TaskActionLimits(config.task(), &low, &high);
+  Learner learner(config, dims, low, high);
+  const auto policy = learner.CurrentPolicy();
+  ASSERT_EQ(policy->version, 0);
+  // The task's inputs lie in [-1, 1]: with mean 0 and std 1 none reaches the clip of 5.
+  EXPECT_EQ(policy->observation_mean, VectorF::Zero(dims.observation));
+  EXPECT_EQ(policy->observation_std, VectorF::Ones(dims.observation));
+  EXPECT_EQ(policy->goal_mean, VectorF::Zero(dims.goal_input));
+  EXPECT_EQ(policy->goal_std, VectorF::Ones(dims.goal_input));
 }
 
 }  // namespace
