@@ -49,7 +49,7 @@ gw::learner::Episode ContinueEpisode(GoalEnvironment* env, GoalStep step,
       break;
     }
     const bool random =
-        policy == nullptr ||
+        policy == nullptr || (!evaluation && policy->version() == 0) ||
         (scale > 0 && Uniform01(rng) < exploration.random_action_probability * scale);
     if (random) {
       for (int k = 0; k < d.action; ++k) action[k] = static_cast<float>(2 * Uniform01(rng) - 1);

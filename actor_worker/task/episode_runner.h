@@ -4,7 +4,10 @@
 // random_action_probability a uniformly random action in [-1, 1]^A, otherwise the policy's
 // action plus Gaussian noise of sigma = noise_sigma_fraction (of the half-range, i.e. of the
 // largest action), clipped to [-1, 1]. Evaluation episodes use the policy's action as it is.
-// Without a policy (before the first weights) every action is random.
+// Without a policy (before the first weights), and under the untrained version-0 policy the
+// learner publishes at start, every training action is random: the warm-up data is as varied as
+// uniform actions make it (the HER baseline's random warm-up), not the near-constant output of
+// an untrained network.
 #pragma once
 
 #include <atomic>
