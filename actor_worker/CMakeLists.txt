@@ -13,7 +13,8 @@
 add_library(actor_task STATIC
   task/episode_runner.cc
   task/evaluation_report.cc
-  task/navigation_task.cc)
+  task/navigation_task.cc
+  task/tracking_delay.cc)
 target_include_directories(actor_task PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(actor_task PUBLIC learning sim_anatomy sim_control sim_imaging idl_config)
 target_compile_options(actor_task PRIVATE ${GWNAV_WARNINGS})

@@ -28,7 +28,7 @@ NavigationTask::NavigationTask(const gw::config::TaskConfig& task, WireEnvironme
     : task_(task),
       wire_(wire),
       reward_{task.success_radius_mm(), task.step_reward(), task.success_reward()},
-      delay_rng_(delay_seed) {
+      delay_(task.tracking_delay(), delay_seed) {
   const gw::sim::VesselTree& vessel = wire_->vessel();
   double total = 0;
   for (int b = 0; b < static_cast<int>(vessel.branches().size()); ++b) {
@@ -111,12 +111,7 @@ NavigationTask::TrackedFrame NavigationTask::Sample(const WireFrame& frame) cons
 }
 
 std::vector<Eigen::Vector2d> NavigationTask::Delayed(double t_s) {
-  const gw::config::TrackingDelayConfig& delay = task_.tracking_delay();
-  double query = t_s;
-  if (delay.enabled()) {
-    std::normal_distribution<double> normal(delay.mean_s(), std::sqrt(delay.variance_s2()));
-    query -= std::max(0.0, normal(delay_rng_));
-  }
+  const double query = t_s - delay_.Next(t_s);
   const TrackedFrame& oldest = true_frames_.front();
   if (query <= oldest.t_s) return oldest.points_mm;
   for (size_t i = true_frames_.size() - 1; i > 0; --i) {
@@ -143,6 +138,7 @@ GoalStep NavigationTask::ResetWithTarget(const Eigen::Vector3d& target_mm, int t
     goal_input_[2] = static_cast<float>(NormalizeDepth(wire_->DepthOf(target_mm)));
   }
   frame_ = &wire_->Reset();
+  delay_.Reset();
   steps_ = 0;
   entangled_ = false;
   outcome_ = gw::learner::EpisodeOutcome::kTimeout;

@@ -7,7 +7,7 @@
 //    there or after max_episode_steps. Reward: step_reward per step, + success_reward on success.
 //  - Observation (width (H * P + A) * 2, + 3 with observe_manipulator): the P tracking points
 //    (tip first, tracking_spacing_mm apart) of this step and the H - 1 steps before it as the
-//    tracker delivered them, i.e. each delayed by its own draw of the tracking delay, (x, z) on
+//    tracker delivered them, i.e. each delayed by that step's tracking delay, (x, z) on
 //    the image plane relative to the insertion point; then the last A actions ([-1, 1]); then,
 //    if asked, the manipulator's base angle as (cos, sin) and its inserted length over the
 //    larger half extent (undelayed: the manipulator reads its own encoders); then, with the
@@ -17,9 +17,10 @@
 //    with observe_depth both get their depth as a third value.
 //  - Normalisation of image coordinates to [-1, 1]: (0, 0) is the centre of the vessel tree's
 //    projected extent, +-1 its edges (per axis).
-//  - Tracking delay: normal(mean_s, variance_s2), clipped at 0; the delayed frame is
-//    interpolated linearly between the two control steps around it (clamped to the episode's
-//    first frame). Off: the current frame.
+//  - Tracking delay (tracking_delay.h): each step's delay has the marginal normal(mean_s,
+//    variance_s2) clipped at 0, correlated from step to step, and frames stay in order; the
+//    delayed frame is interpolated linearly between the two control steps around it (clamped
+//    to the episode's first frame). Off: the current frame.
 //  - Outcome: success; else entanglement if the wire entangled during the episode; else wrong
 //    branch if the tip ends in a branch that does not lead to the target; else timeout.
 #pragma once
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "actor_worker/task/goal_environment.h"
+#include "actor_worker/task/tracking_delay.h"
 #include "actor_worker/task/wire_environment.h"
 #include "idl/config/sim.pb.h"
 #include "idl/config/task.pb.h"
@@ -86,7 +88,7 @@ class NavigationTask : public GoalEnvironment {
   std::unique_ptr<WireEnvironment> owned_wire_;
   WireEnvironment* wire_;
   gw::learner::GoalReward reward_;
-  std::mt19937_64 delay_rng_;
+  TrackingDelay delay_;
   std::vector<int> navigable_;
   std::vector<double> cumulative_length_mm_;
   Eigen::Vector2d image_centre_mm_, image_half_extent_mm_;

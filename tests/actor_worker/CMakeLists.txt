@@ -12,3 +12,6 @@ add_dependencies(testbench_process_test gw-testbench gw-twin gw-tracker gw-manip
 gwnav_test(bench_episode_video_test unit SOURCES bench_episode_video_test.cc
            LIBS actor_testbench opencv_videoio THREADS)
 gwnav_test(testbench_parts_test unit SOURCES testbench_parts_test.cc LIBS actor_testbench)
+gwnav_test(tracking_delay_test unit SOURCES tracking_delay_test.cc LIBS actor_task)
+gwnav_test(episode_runner_test unit SOURCES episode_runner_test.cc
+           LIBS actor_task gwnav_learning_test_support)

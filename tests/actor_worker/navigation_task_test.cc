@@ -196,6 +196,31 @@ TEST_F(NavigationTaskTest, TrackingDelayInterpolatesBetweenFrames) {
   EXPECT_EQ(*s.achieved_goal, tip.cast<float>());
 }
 
+TEST_F(NavigationTaskTest, TrackedFramesArriveInOrderUnderTheDefaultDelay) {
+  // The default delay (the paper's 0.13 s mean, 0.1 s standard deviation) at a 0.1 s step: a
+  // tip pushed up at 1 mm per step must never be observed lower than the step before. Drawn
+  // afresh each step the delay reordered frames, the observed tip jumping back about one
+  // step in six.
+  const gw::config::TaskConfig t = Task(true);
+  ASSERT_GT(t.tracking_delay().variance_s2(), 0);
+  NavigationTask task(t, &wire_, 1);
+  VectorF push(2);
+  push << 0.0f, 1.0f;
+  int backwards = 0, steps = 0;
+  for (int episode = 0; episode < 10; ++episode) {
+    // Far from the pushed tip's path, so no episode ends early.
+    task.ResetWithTarget(vessel_.PointAlong(1, 70), 1);
+    float last_z = -1e9f;
+    for (int k = 0; k < 60; ++k, ++steps) {
+      const GoalStep s = task.Step(push);
+      const float z = (*s.observation)[1];  // the observed tip's image z, this frame
+      backwards += z < last_z;
+      last_z = z;
+    }
+  }
+  EXPECT_EQ(backwards, 0) << "of " << steps << " steps";
+}
+
 TEST_F(NavigationTaskTest, SuccessWithinTheRadiusEndsTheEpisode) {
   NavigationTask task(Task(false), &wire_, 1);
   const Eigen::Vector3d start = vessel_.insertion().point_mm + Eigen::Vector3d(0, 0, 10);
