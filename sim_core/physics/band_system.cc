@@ -44,7 +44,10 @@ void BandSystem::AddResidualFixed(const int* dofs, const double* J, const double
   const Eigen::Map<const Eigen::Matrix<double, Rows, 1>> res(r);
   energy_ += 0.5 * res.squaredNorm();
   const Eigen::Matrix<double, K, 1> g = jac.transpose() * res;
-  const Eigen::Matrix<double, K, K> h = jac.transpose() * jac;
+  // Coefficient-wise: Eigen sends a fixed 11 x 5 x 11 product (27 > its threshold of 20) to its
+  // general matrix kernel, whose packing cost 14 % of sim_bench's time (perf), more than the
+  // arithmetic.
+  const Eigen::Matrix<double, K, K> h = jac.transpose().lazyProduct(jac);
   for (int c = 0; c < K; ++c) gradient_[dofs[c]] += g[c];
   for (int c = 0; c < K; ++c) {
     const int dc = dofs[c];
