@@ -20,13 +20,15 @@ EpisodeVideo::EpisodeVideo(BenchIo* io, const gw::sim::CArm& carm,
   thread_ = std::thread([this] { Loop(); });
 }
 
-EpisodeVideo::~EpisodeVideo() {
+EpisodeVideo::~EpisodeVideo() { Finish(); }
+
+void EpisodeVideo::Finish() {
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
   }
   wake_.notify_all();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 Eigen::Vector2d EpisodeVideo::ImageMmToPixel(const Eigen::Vector2d& image_mm) const {
@@ -40,6 +42,7 @@ Eigen::Vector2d EpisodeVideo::ImageMmToPixel(const Eigen::Vector2d& image_mm) co
 void EpisodeVideo::Push(Job job, bool may_drop) {
   {
     std::lock_guard lock(mutex_);
+    if (stop_) return;  // finished: nothing more is recorded
     if (may_drop && jobs_.size() >= kMaxQueuedFrames) {
       ++missing_;
       return;

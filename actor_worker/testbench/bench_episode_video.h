@@ -35,6 +35,10 @@ class EpisodeVideo {
   // removes it once closed (only failures wanted).
   void End(const std::string& verdict, bool success, bool keep = true);
 
+  // Writes out everything queued and ends the encoder thread; nothing is recorded after it.
+  // Counts and files are final only then (the destructor does it too).
+  void Finish();
+
   int frames_written() const;
   int frames_missing() const;  // not held by the bench any more, or the queue was full
 

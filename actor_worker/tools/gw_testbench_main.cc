@@ -313,6 +313,9 @@ int Run(const gw::deploy::CommandLine& cli) {
     }
   }
   bench.Stop();
+  // The encoder may still be behind (a loaded machine): the files and counts below are final
+  // only once it has written out its queue.
+  video.Finish();
 
   // The report: the bench's own files first, so that nothing the twin's records hold (a
   // truncated row, a missing file) can cost them.

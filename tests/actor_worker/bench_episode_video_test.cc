@@ -64,5 +64,34 @@ TEST(EpisodeVideo, AFramePerHeldRecordAndTheVerdictHeldForASecond) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/dropped.avi"));
 }
 
+// The testbench logs the counts once the episodes are over; the encoder may still be behind
+// then. After Finish() they are final and agree with the file, and nothing more is recorded.
+TEST(EpisodeVideo, CountsAreFinalAfterFinish) {
+  const gw::sim::VesselTree vessel(gw::sim::testing::YBifurcation(40));
+  gw::sim::CArmGeometry g;
+  g.width_px = g.height_px = 256;
+  const gw::sim::CArm carm(g);
+  EvenFrames io;
+  const std::string dir = gw::testing::MakeTempDir("episode_video_finish");
+  EpisodeVideo video(&io, carm, vessel, 7.5, 15);
+  video.Begin(dir + "/e.avi", vessel.PointAlong(1, 10), "t");
+  for (int k = 0; k < 60; ++k) {  // held: the 30 even ones
+    BenchStepRecord r;
+    r.step = k;
+    r.frame_seq = static_cast<uint64_t>(k);
+    video.Add(r);
+  }
+  video.End("timeout", false);
+  video.Finish();
+  EXPECT_EQ(video.frames_written(), 30);
+  EXPECT_EQ(video.frames_missing(), 30);
+  cv::VideoCapture read(dir + "/e.avi");
+  ASSERT_TRUE(read.isOpened());
+  EXPECT_EQ(read.get(cv::CAP_PROP_FRAME_COUNT), 30 + 7);
+  BenchStepRecord late;
+  video.Add(late);
+  EXPECT_EQ(video.frames_written() + video.frames_missing(), 60) << "recorded after Finish()";
+}
+
 }  // namespace
 }  // namespace gw::actor
