@@ -27,12 +27,20 @@ class EvenFrames : public BenchIo {
   }
 };
 
-TEST(EpisodeVideo, AFramePerHeldRecordAndTheVerdictHeldForASecond) {
-  const gw::sim::VesselTree vessel(gw::sim::testing::YBifurcation(40));
-  gw::sim::CArmGeometry g;
-  g.width_px = g.height_px = 256;
-  const gw::sim::CArm carm(g);
+// A 256 x 256 C-arm over a Y bifurcation, and a bench holding the even frames.
+class EpisodeVideoTest : public ::testing::Test {
+ protected:
+  static gw::sim::CArm SmallCArm() {
+    gw::sim::CArmGeometry g;
+    g.width_px = g.height_px = 256;
+    return gw::sim::CArm(g);
+  }
+  const gw::sim::VesselTree vessel{gw::sim::testing::YBifurcation(40)};
+  const gw::sim::CArm carm = SmallCArm();
   EvenFrames io;
+};
+
+TEST_F(EpisodeVideoTest, AFramePerHeldRecordAndTheVerdictHeldForASecond) {
   const std::string dir = gw::testing::MakeTempDir("episode_video");
   {
     EpisodeVideo video(&io, carm, vessel, 7.5, 15);
@@ -66,12 +74,7 @@ TEST(EpisodeVideo, AFramePerHeldRecordAndTheVerdictHeldForASecond) {
 
 // The testbench logs the counts once the episodes are over; the encoder may still be behind
 // then. After Finish() they are final and agree with the file, and nothing more is recorded.
-TEST(EpisodeVideo, CountsAreFinalAfterFinish) {
-  const gw::sim::VesselTree vessel(gw::sim::testing::YBifurcation(40));
-  gw::sim::CArmGeometry g;
-  g.width_px = g.height_px = 256;
-  const gw::sim::CArm carm(g);
-  EvenFrames io;
+TEST_F(EpisodeVideoTest, CountsAreFinalAfterFinish) {
   const std::string dir = gw::testing::MakeTempDir("episode_video_finish");
   EpisodeVideo video(&io, carm, vessel, 7.5, 15);
   video.Begin(dir + "/e.avi", vessel.PointAlong(1, 10), "t");

@@ -242,8 +242,8 @@ CaseFigures MeasureCase(const Setup& setup, const std::string& self, const std::
       }
     }
     if (updates) {
-      const auto slice_end = Clock::now() + kUpdateSlice;
       const auto u0 = Clock::now();
+      const auto slice_end = u0 + kUpdateSlice;
       int64_t done = 0;
       while (Clock::now() < slice_end && learner.Update(0ms)) ++done;
       if (counting) {
