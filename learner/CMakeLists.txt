@@ -53,6 +53,7 @@ add_library(training_run STATIC
   run/evaluation_schedule.cc
   run/learning_curve.cc
   run/run_directory.cc
+  run/run_milestones.cc
   run/training_run.cc)
 target_link_libraries(training_run PUBLIC learning opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 target_compile_options(training_run PRIVATE ${GWNAV_WARNINGS})

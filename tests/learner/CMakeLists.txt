@@ -10,5 +10,6 @@ gwnav_test(point_mass_learning_test unit SOURCES point_mass_learning_test.cc
            LIBS gwnav_learning_test_support TIMEOUT 400)
 gwnav_test(wire_codec_test unit SOURCES wire_codec_test.cc LIBS learner)
 gwnav_test(evaluation_schedule_test unit SOURCES evaluation_schedule_test.cc LIBS training_run)
+gwnav_test(run_milestones_test unit SOURCES run_milestones_test.cc LIBS training_run)
 gwnav_test(ddpg_test unit SOURCES ddpg_test.cc LIBS learning)
 gwnav_test(normalizer_test unit SOURCES normalizer_test.cc LIBS learning)
