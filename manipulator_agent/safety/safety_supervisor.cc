@@ -17,6 +17,9 @@ constexpr double kStillRotationRadS = 0.01;
 constexpr double kDeviceResetTimeoutS = 0.5;
 // The share of the acceleration limit the travel rule's braking curve assumes.
 constexpr double kBrakingShare = 0.8;
+// From the device watchdog's expiry to the start of its deceleration (docs/device_protocol.md,
+// section 8: the timing a firmware must meet).
+constexpr double kDeviceWatchdogToBrakingS = 0.010;
 // The protocol's watchdog bit is the device's own stop, not a fault of the host's.
 constexpr uint16_t kDeviceWatchdogBit = 1 << 3;
 
@@ -26,14 +29,13 @@ const char* SourceName(CommandSource source) {
   return source == CommandSource::kPolicy ? "policy" : "operator";
 }
 
-// The fastest speed towards a limit `distance_mm` away from which a deceleration of
-// `accel_mm_s2`, in ticks of tick_s, still stops at the limit: the largest v with
-// v^2 / 2a + v tick / 2 <= distance (the distance covered braking from v by a * tick per
-// tick). Following this curve tick by tick decelerates by exactly a * tick per tick.
-double BrakingSpeed(double distance_mm, double accel_mm_s2, double tick_s) {
-  const double half_step = 0.5 * accel_mm_s2 * tick_s;
-  return -half_step +
-         std::sqrt(half_step * half_step + 2.0 * accel_mm_s2 * std::max(0.0, distance_mm));
+// The fastest speed towards a limit `distance_mm` away that still stops at the limit when the
+// device goes on at that speed for `reaction_s` and then decelerates at `accel_mm_s2`: the
+// largest v with v reaction + v^2 / 2a <= distance. Along this curve the speed falls at less
+// than `accel_mm_s2` (dv/dt = -a v / (v + a reaction)), so the acceleration rule can follow it.
+double StoppingSpeed(double distance_mm, double accel_mm_s2, double reaction_s) {
+  const double a_t = accel_mm_s2 * reaction_s;
+  return -a_t + std::sqrt(a_t * a_t + 2.0 * accel_mm_s2 * std::max(0.0, distance_mm));
 }
 
 double Ramp(double from, double to, double max_step) {
@@ -52,6 +54,7 @@ SafetyLimits SafetyLimitsFromConfig(const gw::config::ManipulatorAgentConfig& co
   l.min_travel_mm = m.min_travel_mm();
   l.max_travel_mm = m.max_travel_mm();
   l.watchdog_timeout_s = config.watchdog_timeout_s();
+  l.device_watchdog_s = config.device_watchdog_s();
   l.stop_on_tracking_loss = config.stop_on_tracking_loss();
   l.tracking_timeout_s = config.tracking_timeout_s();
   l.link_timeout_s = config.link_timeout_s();
@@ -87,8 +90,8 @@ SafetySupervisor::SafetySupervisor(const SafetyLimits& limits, double now_s)
                      limits.max_translation_acceleration_mm_s2 > 0 &&
                      limits.max_rotation_acceleration_rad_s2 > 0 &&
                      limits.min_travel_mm < limits.max_travel_mm && limits.watchdog_timeout_s > 0 &&
-                     limits.tracking_timeout_s > 0 && limits.link_timeout_s > 0 &&
-                     limits.max_base_force_n >= 0;
+                     limits.device_watchdog_s > 0 && limits.tracking_timeout_s > 0 &&
+                     limits.link_timeout_s > 0 && limits.max_base_force_n >= 0;
   if (!valid) throw std::invalid_argument("SafetySupervisor: limits must be positive and ordered");
 }
 
@@ -350,18 +353,22 @@ SafetyOutput SafetySupervisor::Update(double now_s) {
   } else {
     in_tracking_stop_ = false;
   }
-  // 8. Travel: towards a limit no faster than a stop at the limit allows, and than one more
-  // tick (as long as the last) can carry. The braking curve assumes 80 % of the acceleration
-  // limit: a margin for ticks that are not all equally long.
+  // 8. Travel: towards a limit no faster than a stop at the limit allows if this is the last
+  // set-point the device hears: it follows it for its own watchdog, then brakes. The braking
+  // assumes 80 % of the acceleration limit. This bound does not depend on when the next tick
+  // comes; it also covers this host's own braking ramp (one tick is far shorter).
   const double a = limits_.max_translation_acceleration_mm_s2;
   // Where the carriage is now: the last report (up to a status period old) carried forward at
   // its speed.
   const double x =
       device_.inserted_mm + device_.translation_speed_mm_s * std::max(0.0, now_s - last_report_s_);
-  const double tick_s = std::max(dt, 1e-3);
+  const double reaction_s =
+      std::max(limits_.device_watchdog_s + kDeviceWatchdogToBrakingS, std::max(dt, 1e-3));
+  // The curve only approaches zero; a speed the device counts as standing still is none, so
+  // the wire stops (about 0.013 mm short of the limit by default) instead of creeping forever.
   auto towards_max = [&](double distance_mm) {
-    return std::min(BrakingSpeed(distance_mm, kBrakingShare * a, tick_s),
-                    std::max(0.0, distance_mm) / tick_s);
+    const double v_max = StoppingSpeed(distance_mm, kBrakingShare * a, reaction_s);
+    return v_max < kStillTranslationMmS ? 0.0 : v_max;
   };
   if (v > 0) v = std::min(v, towards_max(limits_.max_travel_mm - x));
   if (v < 0) v = std::max(v, -towards_max(x - limits_.min_travel_mm));

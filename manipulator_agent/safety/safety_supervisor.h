@@ -21,9 +21,12 @@
 //      (COMMAND_RELEASE). The policy cannot take control back by itself.
 //   7. Values: a NaN or infinite velocity is a stop (logged, counted); speeds are clamped to the
 //      limits (counted).
-//   8. Travel: the inserted length stays within [min_travel_mm, max_travel_mm]: towards a limit
-//      the speed is cut so that the device, decelerating at its limit, stops at the limit;
-//      away from it motion is free.
+//   8. Travel: the inserted length stays within [min_travel_mm, max_travel_mm], whatever the
+//      host's timing: towards a limit the speed is cut so that the device stops at the limit
+//      even if this host falls silent now, the device going on at the last set-point for its
+//      own watchdog (device_watchdog_s, plus the protocol's 10 ms to start braking) and then
+//      braking. A host stall (load, a debugger, SIGSTOP) so costs time near a limit, never the
+//      limit. Away from a limit motion is free.
 //   9. Acceleration: the set-point changes by at most the acceleration limit times the tick:
 //      motion the commander asks for, its stops included, is a controlled ramp. The stops of
 //      rules 4 and 5, whose commander is gone or blind, are not ramped: the device gets STOP
@@ -48,6 +51,9 @@ struct SafetyLimits {
   double min_travel_mm = 0;
   double max_travel_mm = 0;
   double watchdog_timeout_s = 0;
+  // The device's own watchdog (SET_WATCHDOG): how long it follows the last set-point when the
+  // host is quiet. The travel rule's reaction time.
+  double device_watchdog_s = 0.25;
   bool stop_on_tracking_loss = true;
   double tracking_timeout_s = 0.267;  // the TrackingPoints deadline: two frame periods
   double link_timeout_s = 0.1;        // five device status periods

@@ -245,6 +245,46 @@ TEST_F(ManipulatorProcess, LostTrackingStopsThePolicyAndTravelEndsAtItsLimit) {
   EXPECT_EQ(s.mode(), tb::MANIPULATOR_IDLE) << s.reason() << s.fault();
 }
 
+// gw-manipulator stalls (SIGSTOP: as a host under load, or a debugger, would) while it drives the
+// wire towards the soft limit at 0 mm, 2 mm from it: nearer than full speed could stop in once
+// the device's own watchdog (0.25 s) has run. The travel rule commanded a speed the device's
+// watchdog stop still ends short of the limit from.
+TEST_F(ManipulatorProcess, AHostStalledNearTheTravelLimitStopsShortOfIt) {
+  StartBoth();
+  Send(policy_, &policy_seq_, tb::COMMAND_HOME, "policy");
+  ASSERT_TRUE(Watch(2.0).homed());
+  ASSERT_GT(Watch(1.5, [&] { Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", 10); })
+                .inserted_mm(),
+            8.0);
+  // Retract at full speed until the wire is within 2 mm of the limit.
+  bool near_limit = false;
+  float speed_mm_s = 0;
+  for (const auto end = Clock::now() + 5s; Clock::now() < end && !near_limit;) {
+    Send(policy_, &policy_seq_, tb::COMMAND_VELOCITY, "policy", -10);
+    Track();
+    for (const auto until = Clock::now() + 20ms; Clock::now() < until && !near_limit;) {
+      if (auto s = states_.WaitTakeNext(2ms); s && s->inserted_mm() < 2.0) {
+        near_limit = true;
+        speed_mm_s = s->translation_speed_mm_s();
+      }
+    }
+  }
+  ASSERT_TRUE(near_limit) << manipulator_->Output();
+  manipulator_->Signal(SIGSTOP);
+  std::this_thread::sleep_for(800ms);  // the device's watchdog, its braking, standing still
+  manipulator_->Signal(SIGCONT);
+  EXPECT_LT(speed_mm_s, -2.0) << "it was still moving when the host stalled";
+  // Its own watchdog has expired meanwhile: the agent stops at once; the device stood already.
+  float min_inserted_mm = 1e9;
+  for (const auto end = Clock::now() + 500ms; Clock::now() < end;) {
+    if (auto s = states_.WaitTakeNext(10ms))
+      min_inserted_mm = std::min(min_inserted_mm, s->inserted_mm());
+  }
+  EXPECT_GE(min_inserted_mm, -0.01) << manipulator_->Output();
+  EXPECT_LT(min_inserted_mm, 2.0);
+  EXPECT_EQ(Watch(0.2).mode(), tb::MANIPULATOR_WATCHDOG_STOP);
+}
+
 // The commanding process dies (SIGKILL, no goodbye): the watchdog stops the wire within its
 // bound, counted from the kill (its last command was at most 50 ms earlier).
 TEST_F(ManipulatorProcess, AKilledPolicyProcessEndsInAStop) {

@@ -93,6 +93,28 @@ class Rig {
       Tick();
     }
   }
+  // The host falls silent for `seconds` right after its last set-point (load, a debugger,
+  // SIGSTOP): no ticks, no frames. The device follows the set-point for its watchdog plus the
+  // protocol's 10 ms, then brakes at the weakest deceleration docs/device_protocol.md allows
+  // (80 % of the host's limit), as a firmware would; then the host comes back. Returns the
+  // travel's extreme towards the direction of motion.
+  double Stall(double seconds) {
+    const double dt = 1e-3;
+    const double follow_s = limits_.device_watchdog_s + 0.010;
+    const double braking = 0.8 * limits_.max_translation_acceleration_mm_s2;
+    double v = last_.action == DeviceAction::kVelocity ? last_.translation_mm_s : 0;
+    double extreme = device_.inserted_mm;
+    for (double s = 0; s < seconds; s += dt) {
+      if (s >= follow_s)
+        v = v > 0 ? std::max(0.0, v - braking * dt) : std::min(0.0, v + braking * dt);
+      device_.inserted_mm += v * dt;
+      extreme = last_.translation_mm_s >= 0 ? std::max(extreme, device_.inserted_mm)
+                                            : std::min(extreme, device_.inserted_mm);
+    }
+    t_ += seconds;
+    device_.translation_speed_mm_s = v;
+    return extreme;
+  }
   // Homed by the policy's HOME (no fault latched), then a few ticks.
   void Home() {
     ASSERT_TRUE(Send(CommandKind::kHome)) << safety_.last_refusal();
@@ -205,6 +227,57 @@ TEST(SafetySupervisor, TravelStopsAtTheLimitAndMotionAwayIsFree) {
     min_x = std::min(min_x, rig.device().inserted_mm);
   }
   EXPECT_GE(min_x, -1e-9);
+}
+
+// The travel rule does not count on the next tick: whenever the host stalls on the way to a
+// limit, the device's own watchdog stop still ends at or before it.
+TEST(SafetySupervisor, TravelHoldsWhenTheHostStallsAtAnyMoment) {
+  const SafetyLimits limits = DefaultLimits();
+  for (double direction : {+1.0, -1.0}) {
+    for (int stall_at_tick = 0; stall_at_tick < 300; stall_at_tick += 3) {
+      Rig rig;
+      rig.Home();
+      rig.device().inserted_mm =
+          direction > 0 ? limits.max_travel_mm - 8 : limits.min_travel_mm + 8;
+      for (int k = 0; k < stall_at_tick; ++k) {
+        rig.Send(CommandKind::kVelocity, direction * limits.max_translation_speed_mm_s, 0);
+        rig.Tick();
+      }
+      const double extreme = rig.Stall(1.0);
+      if (direction > 0) {
+        ASSERT_LE(extreme, limits.max_travel_mm + 1e-9) << "stalled at tick " << stall_at_tick;
+      } else {
+        ASSERT_GE(extreme, limits.min_travel_mm - 1e-9) << "stalled at tick " << stall_at_tick;
+      }
+    }
+  }
+  // It still gets there when the host does not stall, and never past it.
+  Rig rig;
+  rig.Home();
+  rig.device().inserted_mm = limits.max_travel_mm - 8;
+  rig.Drive(5.0, CommandKind::kVelocity, limits.max_translation_speed_mm_s);
+  EXPECT_GT(rig.device().inserted_mm, limits.max_travel_mm - 0.05);
+  EXPECT_LE(rig.device().inserted_mm, limits.max_travel_mm);
+  EXPECT_EQ(rig.last().translation_mm_s, 0) << "it stands at the limit, it does not creep";
+  EXPECT_EQ(rig.last().action, DeviceAction::kStop);
+}
+
+// Far from the limits the travel rule takes nothing: the full speed is free up to 3.85 mm from
+// a limit (10 mm/s for 0.26 s, then 10^2 / (2 * 40) mm of braking).
+TEST(SafetySupervisor, TheTravelRuleSlowsOnlyNearALimit) {
+  Rig rig;
+  rig.Home();
+  rig.device().inserted_mm = 150;
+  rig.Drive(0.5, CommandKind::kVelocity, 10);
+  EXPECT_NEAR(rig.last().translation_mm_s, 10, 1e-9);
+  EXPECT_EQ(rig.last().reason, "");
+  rig.device().inserted_mm = 300 - 4.1;  // 4.0 mm after this tick's motion
+  rig.Send(CommandKind::kVelocity, 10);
+  EXPECT_NEAR(rig.Tick().translation_mm_s, 10, 1e-9);
+  rig.device().inserted_mm = 300 - 3.1;
+  rig.Send(CommandKind::kVelocity, 10);
+  EXPECT_LT(rig.Tick().translation_mm_s, 9.0);
+  EXPECT_EQ(rig.last().reason, "travel limit");
 }
 
 TEST(SafetySupervisor, TheWatchdogStopsWithinItsTimeoutAndCommandsResume) {
