@@ -90,6 +90,7 @@ class ManipulatorProcess : public ::testing::Test {
     c.translation_mm_s(v);
     c.rotation_rad_s(w);
     writer.Write(c);
+    last_command_sent_ = Clock::now();
   }
   void Track() {
     if (!send_tracking_) return;
@@ -150,6 +151,7 @@ class ManipulatorProcess : public ::testing::Test {
   std::string dir_;
   std::unique_ptr<t::ChildProcess> emulator_, manipulator_;
   uint64_t policy_seq_ = 0, operator_seq_ = 0;
+  Clock::time_point last_command_sent_;
 };
 
 TEST_F(ManipulatorProcess, HomesMovesAndStopsOnItsWatchdog) {
@@ -177,13 +179,17 @@ void ManipulatorProcess::HomeMoveAndStop() {
   EXPECT_NEAR(s.translation_speed_mm_s(), 5, 0.01);
   EXPECT_GT(s.inserted_mm(), 2);  // from -2 mm, 1 s at 5 mm/s after a 0.1 s ramp
   EXPECT_EQ(s.last_command_seq(), policy_seq_);
-  // The commands stop: the device stands within the watchdog (0.2 s) plus the deceleration
-  // (5 mm/s at 50 mm/s^2: 0.1 s), plus a state period and the device's status period.
-  const double stopped = Until(2.0, [](const tb::ManipulatorState& st) {
+  // The commands stop: counted from the last one (Watch sent it up to 50 ms before it
+  // returned), the device stands after the watchdog (0.2 s), not before, and within it plus
+  // the deceleration (5 mm/s at 50 mm/s^2: 0.1 s), a state period and the device's status
+  // period.
+  const double waited_s = Until(2.0, [](const tb::ManipulatorState& st) {
     return st.translation_speed_mm_s() == 0 && st.rotation_speed_rad_s() == 0;
   });
-  EXPECT_GT(stopped, 0.2);
-  EXPECT_LT(stopped, 0.2 + 0.1 + 0.05);
+  ASSERT_GT(waited_s, 0.0) << manipulator_->Output();
+  const double stopped_s = std::chrono::duration<double>(Clock::now() - last_command_sent_).count();
+  EXPECT_GT(stopped_s, 0.2);
+  EXPECT_LT(stopped_s, 0.2 + 0.1 + 0.05);
   s = Watch(0.2);
   EXPECT_EQ(s.mode(), tb::MANIPULATOR_WATCHDOG_STOP);
   manipulator_->Signal(SIGTERM);
