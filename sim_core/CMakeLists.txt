@@ -1,5 +1,5 @@
 # sim_core: the guidewire simulator, in layers (docs/architecture.md, docs/layers.md):
-#   sim_anatomy  vessel trees: the tree, its JSON file, the built-in porcine liver models
+#   sim_anatomy  vessel trees: the tree, its JSON file, the built-in models (porcine livers, an aortic route)
 #   sim_control  the action commanded at the wire's base, its limits, action CSV files
 #   sim_imaging  the C-arm projection, synthetic fluoroscopy, scene pictures, tracking points
 #   sim_physics  the rod: wire model, energies, Newton step, linear solvers, the Simulator
@@ -11,6 +11,8 @@ find_package(SuiteSparse REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 add_library(sim_anatomy STATIC
+  anatomy/aortic_route.cc
+  anatomy/built_in_vessels.cc
   anatomy/json.cc
   anatomy/porcine_liver.cc
   anatomy/vessel_file.cc

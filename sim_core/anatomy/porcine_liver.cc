@@ -192,12 +192,6 @@ VesselSpec PorcineLiverV2() {
   return spec;
 }
 
-std::optional<VesselSpec> BuiltInVessel(const std::string& name) {
-  if (name == "porcine_liver_v1") return PorcineLiverV1();
-  if (name == "porcine_liver_v2") return PorcineLiverV2();
-  return std::nullopt;
-}
-
 LiverParameters SampleLiverParameters(uint64_t seed) {
   Uniform u(seed ^ 0x6C69766572ull);  // "liver"
   LiverParameters p;

@@ -21,7 +21,6 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 
 #include "sim_core/anatomy/vessel_tree.h"
@@ -71,9 +70,6 @@ VesselSpec PorcineLiverV1();
 // porcine_liver_v2: v1 with flared ostia (LiverV2Parameters).
 LiverParameters LiverV2Parameters();
 VesselSpec PorcineLiverV2();
-
-// The built-in model of that name, or nullopt: "porcine_liver_v1", "porcine_liver_v2".
-std::optional<VesselSpec> BuiltInVessel(const std::string& name);
 
 // A variation: every angle +-10 deg, radii and lengths +-15 %, 3-6 side branches per vein,
 // layout from the seed. Seed 0 is not special; the same seed always gives the same tree.

@@ -6,8 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "sim_core/anatomy/built_in_vessels.h"
 #include "sim_core/anatomy/json.h"
-#include "sim_core/anatomy/porcine_liver.h"
 
 namespace gw::sim {
 namespace {

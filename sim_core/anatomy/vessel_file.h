@@ -28,8 +28,8 @@ VesselSpec ParseVesselJson(const std::string& text, const std::string& source);
 // Writes a spec in the format above (e.g. the built-in model, as a template to edit).
 std::string VesselToJson(const VesselSpec& spec);
 
-// A built-in model ("porcine_liver_v1", "porcine_liver_v2") or a path to a JSON file; throws
-// VesselError with the reason.
+// A built-in model (built_in_vessels.h: "porcine_liver_v1", "porcine_liver_v2",
+// "aortic_route_v1") or a path to a JSON file; throws VesselError with the reason.
 VesselSpec LoadVesselSpec(const std::string& name_or_path);
 VesselTree LoadVessel(const std::string& name_or_path);
 

@@ -1,6 +1,6 @@
 // gw-sim: runs the guidewire simulator from the command line.
 //
-//   gw-sim run --vessel porcine_liver_v1|porcine_liver_v2|FILE.json
+//   gw-sim run --vessel porcine_liver_v1|porcine_liver_v2|aortic_route_v1|FILE.json
 //              --wire radifocus_m|steve_parity|FILE.pbtxt
 //              --actions FILE.csv|random|wiggle --steps N --seed S --out DIR [--video]
 //   gw-sim sweep --vessel ... --wire ... [--angle-step-deg 15] [--push-mm 60] --out DIR
@@ -336,10 +336,11 @@ int Reach(const gw::deploy::CommandLine& cli) {
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
-  cli.AddFlag("vessel", "NAME|FILE",
-              "porcine_liver_v1, porcine_liver_v2 or a centreline JSON file (default: the "
-              "config's task.vessel)",
-              "");
+  cli.AddFlag(
+      "vessel", "NAME|FILE",
+      "porcine_liver_v1, porcine_liver_v2, aortic_route_v1 or a centreline JSON file (default: the "
+      "config's task.vessel)",
+      "");
   cli.AddFlag("wire", "NAME|FILE", "radifocus_m, steve_parity or a WireConfig text file",
               "radifocus_m");
   cli.AddFlag("config", "FILE", "actor config whose task and sim blocks are used",

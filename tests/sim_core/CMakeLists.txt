@@ -12,3 +12,4 @@ gwnav_test(step_allocation_test unit SOURCES step_allocation_test.cc
 gwnav_test(linear_solver_test unit SOURCES linear_solver_test.cc LIBS sim_physics)
 gwnav_test(field_of_view_test unit SOURCES field_of_view_test.cc LIBS sim_core runtime)
 gwnav_test(vessel_perturbation_test unit SOURCES vessel_perturbation_test.cc LIBS sim_core)
+gwnav_test(aortic_route_test unit SOURCES aortic_route_test.cc LIBS sim_core TIMEOUT 300)
