@@ -1,5 +1,6 @@
 #include "actor_worker/task/evaluation_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <numeric>
@@ -106,22 +107,31 @@ EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* polic
   const double period_s = task->control_period_s();
   int done = 0;
   for (const EvaluationTarget& target : targets) {
-    GoalStep step = task->ResetWithTarget(target.point_mm, target.target_branch);
     EvaluatedTrajectory trajectory;
     trajectory.main_branch = target.main_branch;
     trajectory.target_branch = target.target_branch;
     trajectory.target_mm = target.point_mm;
-    trajectory.tip_mm.push_back(task->frame().tip_mm);
     int rotation_sign_changes = 0;
-    float last_rotation = 0;
-    while (!step.done) {
-      const gw::learner::VectorF& a = policy->Act(*step.observation, task->goal_input());
-      if (a[0] != 0 && last_rotation != 0 && (a[0] > 0) != (last_rotation > 0)) {
-        ++rotation_sign_changes;
-      }
-      if (a[0] != 0) last_rotation = a[0];
-      step = task->Step(a);
+    int steps = 0;
+    try {
+      GoalStep step = task->ResetWithTarget(target.point_mm, target.target_branch);
       trajectory.tip_mm.push_back(task->frame().tip_mm);
+      float last_rotation = 0;
+      while (!step.done) {
+        const gw::learner::VectorF& a = policy->Act(*step.observation, task->goal_input());
+        if (a[0] != 0 && last_rotation != 0 && (a[0] > 0) != (last_rotation > 0)) {
+          ++rotation_sign_changes;
+        }
+        if (a[0] != 0) last_rotation = a[0];
+        step = task->Step(a);
+        ++steps;
+        trajectory.tip_mm.push_back(task->frame().tip_mm);
+      }
+    } catch (const EnvironmentError& error) {
+      report.unfinished.push_back(
+          {target.main_branch, target.target_branch, target.point_mm, steps, error.what()});
+      if (progress) progress(++done, static_cast<int>(targets.size()));
+      continue;
     }
     trajectory.outcome = task->outcome();
     trajectory.steps = task->steps();
@@ -153,6 +163,36 @@ std::string FormatReportTable(const EvaluationReport& r) {
     out << line;
   }
   return out.str();
+}
+
+std::string FormatUnfinished(const EvaluationReport& r, const gw::sim::VesselTree& vessel) {
+  if (r.unfinished.empty()) return "";
+  std::ostringstream out;
+  out << r.unfinished.size() << " of " << r.unfinished.size() + r.trajectories.size()
+      << " episodes could not be finished and are left out of the tables:\n";
+  char line[512];
+  for (const UnfinishedEpisode& u : r.unfinished) {
+    std::snprintf(line, sizeof line, "  %s, target at (%.1f, %.1f, %.1f) mm, after %d steps: %s\n",
+                  vessel.branches()[u.target_branch].name.c_str(), u.target_mm.x(), u.target_mm.y(),
+                  u.target_mm.z(), u.steps, u.reason.c_str());
+    out << line;
+  }
+  return out.str();
+}
+
+void WriteUnfinishedCsv(const EvaluationReport& r, const gw::sim::VesselTree& vessel,
+                        const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << "main_branch,target_branch,target_x_mm,target_y_mm,target_z_mm,steps,reason\n";
+  for (const UnfinishedEpisode& u : r.unfinished) {
+    std::string reason = u.reason;
+    std::replace(reason.begin(), reason.end(), ',', ';');  // one CSV cell
+    out << r.branches[u.main_branch].main_branch << "," << vessel.branches()[u.target_branch].name
+        << "," << u.target_mm.x() << "," << u.target_mm.y() << "," << u.target_mm.z() << ","
+        << u.steps << "," << reason << "\n";
+  }
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
 }
 
 void WriteReportCsv(const EvaluationReport& r, const std::filesystem::path& path) {

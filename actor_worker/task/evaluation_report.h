@@ -41,10 +41,22 @@ struct EvaluatedTrajectory {
   gw::learner::EpisodeOutcome outcome = gw::learner::EpisodeOutcome::kTimeout;
 };
 
+// An episode the environment could not finish (EnvironmentError: the simulation did not
+// converge, a bench stopped): no outcome of the policy's, so it is left out of the rates and
+// listed with its reason instead, never silently dropped.
+struct UnfinishedEpisode {
+  int main_branch = -1;  // index into EvaluationReport::branches
+  int target_branch = -1;
+  Eigen::Vector3d target_mm = Eigen::Vector3d::Zero();
+  int steps = 0;  // control steps taken before it failed
+  std::string reason;
+};
+
 struct EvaluationReport {
   std::vector<BranchEvaluation> branches;
   BranchEvaluation overall;
   std::vector<EvaluatedTrajectory> trajectories;
+  std::vector<UnfinishedEpisode> unfinished;
   int64_t policy_version = 0;
 };
 
@@ -70,12 +82,20 @@ EvaluationReport EmptyReport(const gw::sim::VesselTree& vessel, int64_t policy_v
 void RecordEpisode(EvaluatedTrajectory trajectory, int rotation_sign_changes,
                    EvaluationReport* report);
 
-// Runs targets_per_branch episodes per main branch; progress(done, total) after each.
+// Runs targets_per_branch episodes per main branch; progress(done, total) after each. An
+// episode whose environment throws EnvironmentError goes to `unfinished` and the run goes on.
 EvaluationReport EvaluatePolicy(NavigationTask* task, gw::learner::Policy* policy,
                                 int targets_per_branch, uint64_t seed,
                                 const std::function<void(int, int)>& progress = {});
 
 std::string FormatReportTable(const EvaluationReport& report);
+// "" with no unfinished episodes; else how many were left out of the table, and each with its
+// target and reason.
+std::string FormatUnfinished(const EvaluationReport& report, const gw::sim::VesselTree& vessel);
+// The unfinished episodes as CSV rows (target order index, main branch, target branch and
+// position, steps, reason); the header alone when there are none.
+void WriteUnfinishedCsv(const EvaluationReport& report, const gw::sim::VesselTree& vessel,
+                        const std::filesystem::path& path);
 void WriteReportCsv(const EvaluationReport& report, const std::filesystem::path& path);
 // Success per main branch split by where the target lies: on the main branch itself (the
 // vein's trunk) or in one of its side branches, which need a second turn of the tip.

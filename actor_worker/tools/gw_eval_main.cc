@@ -2,7 +2,8 @@
 // N noise-free episodes per main branch of the vessel tree; prints the per-branch table (like
 // the paper's Table 1) and a second one splitting each branch's success by target site (the
 // vein's trunk or a side branch), writes both CSVs (evaluation.csv per branch, episodes.csv per
-// episode) and a picture of the tip trajectories (like its Fig. 5).
+// episode) and a picture of the tip trajectories (like its Fig. 5). An episode the simulator
+// cannot finish is listed with its reason (and in unfinished.csv), not in the tables.
 //
 //   gw-eval --run-dir DIR [--checkpoint FILE] [--targets-per-branch N] [--out DIR]
 //           [--actor-config FILE] [--seed S]
@@ -81,8 +82,10 @@ int Run(const gw::deploy::CommandLine& cli) {
       });
   std::cout << gw::actor::FormatReportTable(report) << "\n"
             << gw::actor::FormatTargetSiteTable(report, vessel);
+  if (!report.unfinished.empty()) std::cout << "\n" << gw::actor::FormatUnfinished(report, vessel);
   gw::actor::WriteReportCsv(report, out / "evaluation.csv");
   gw::actor::WriteEpisodesCsv(report, vessel, out / "episodes.csv");
+  gw::actor::WriteUnfinishedCsv(report, vessel, out / "unfinished.csv");
   gw::actor::DrawReportTrajectories(report, vessel, out / "trajectories.png");
   spdlog::info("wrote {}, {} and {}", (out / "evaluation.csv").string(),
                (out / "episodes.csv").string(), (out / "trajectories.png").string());

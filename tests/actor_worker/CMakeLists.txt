@@ -15,3 +15,4 @@ gwnav_test(testbench_parts_test unit SOURCES testbench_parts_test.cc LIBS actor_
 gwnav_test(tracking_delay_test unit SOURCES tracking_delay_test.cc LIBS actor_task)
 gwnav_test(episode_runner_test unit SOURCES episode_runner_test.cc
            LIBS actor_task gwnav_learning_test_support)
+gwnav_test(evaluation_report_test unit SOURCES evaluation_report_test.cc LIBS actor_worker learner)
