@@ -60,13 +60,36 @@ std::vector<pid_t> TaggedProcesses(const std::string& tag) {
 
 // SIGKILLs every process with the tag until none is left (bounded: a process forked between
 // two scans is found by the next one), and reaps those that are this process's children.
+// Whether `pid` still runs: it exists and is not a zombie.
+bool StillRunning(pid_t pid) {
+  if (::kill(pid, 0) != 0) return false;
+  const std::string stat = ReadFile("/proc/" + std::to_string(pid) + "/stat");
+  const size_t close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
 void KillTagged(const std::string& tag) {
+  std::vector<pid_t> killed;
   for (int round = 0; round < 200; ++round) {
     const std::vector<pid_t> pids = TaggedProcesses(tag);
-    if (pids.empty()) return;
-    for (const pid_t pid : pids) ::kill(pid, SIGKILL);
+    if (pids.empty()) break;
+    for (const pid_t pid : pids) {
+      ::kill(pid, SIGKILL);
+      killed.push_back(pid);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     for (const pid_t pid : pids) ::waitpid(pid, nullptr, WNOHANG);  // only ours; others: ECHILD
+  }
+  // A killed process loses its environment (the kernel frees its memory) before it has ended,
+  // so the scan above can stop naming it while it still exits: on a loaded machine it then
+  // outlived the ChildProcess (child_process_test, once in CI). Wait until each is gone.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (const pid_t pid : killed) {
+    while (StillRunning(pid) && std::chrono::steady_clock::now() < deadline) {
+      ::waitpid(pid, nullptr, WNOHANG);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ::waitpid(pid, nullptr, WNOHANG);
   }
 }
 
