@@ -92,8 +92,8 @@ std::string FormatReportTable(const EvaluationReport& report);
 // "" with no unfinished episodes; else how many were left out of the table, and each with its
 // target and reason.
 std::string FormatUnfinished(const EvaluationReport& report, const gw::sim::VesselTree& vessel);
-// The unfinished episodes as CSV rows (target order index, main branch, target branch and
-// position, steps, reason); the header alone when there are none.
+// The unfinished episodes as CSV rows (main branch, target branch and position, steps,
+// reason; a comma in the reason becomes ';'); the header alone when there are none.
 void WriteUnfinishedCsv(const EvaluationReport& report, const gw::sim::VesselTree& vessel,
                         const std::filesystem::path& path);
 void WriteReportCsv(const EvaluationReport& report, const std::filesystem::path& path);

@@ -4,16 +4,32 @@
 #include "sim_core/anatomy/porcine_liver.h"
 
 namespace gw::sim {
+namespace {
+
+// The one list of built-in models: a name and what builds it.
+struct BuiltIn {
+  const char* name;
+  VesselSpec (*make)();
+};
+constexpr BuiltIn kBuiltIns[] = {
+    {"porcine_liver_v1", PorcineLiverV1},
+    {"porcine_liver_v2", PorcineLiverV2},
+    {"aortic_route_v1", AorticRouteV1},
+};
+
+}  // namespace
 
 std::optional<VesselSpec> BuiltInVessel(const std::string& name) {
-  if (name == "porcine_liver_v1") return PorcineLiverV1();
-  if (name == "porcine_liver_v2") return PorcineLiverV2();
-  if (name == "aortic_route_v1") return AorticRouteV1();
+  for (const BuiltIn& b : kBuiltIns) {
+    if (name == b.name) return b.make();
+  }
   return std::nullopt;
 }
 
 std::vector<std::string> BuiltInVesselNames() {
-  return {"porcine_liver_v1", "porcine_liver_v2", "aortic_route_v1"};
+  std::vector<std::string> names;
+  for (const BuiltIn& b : kBuiltIns) names.emplace_back(b.name);
+  return names;
 }
 
 }  // namespace gw::sim

@@ -33,6 +33,7 @@
 #include "deploy/runtime/process_config.h"
 #include "deploy/runtime/run_main.h"
 #include "idl/config/actor_worker.pb.h"
+#include "sim_core/anatomy/built_in_vessels.h"
 #include "sim_core/anatomy/vessel_file.h"
 #include "sim_core/control/action_csv.h"
 #include "sim_core/imaging/field_of_view.h"
@@ -336,11 +337,13 @@ int Reach(const gw::deploy::CommandLine& cli) {
 
 int main(int argc, char** argv) {
   gw::deploy::CommandLine cli("gw-sim", "Runs the guidewire simulator on a vessel model.");
-  cli.AddFlag(
-      "vessel", "NAME|FILE",
-      "porcine_liver_v1, porcine_liver_v2, aortic_route_v1 or a centreline JSON file (default: the "
-      "config's task.vessel)",
-      "");
+  std::string built_in_names;
+  for (const std::string& name : gw::sim::BuiltInVesselNames()) built_in_names += name + ", ";
+  cli.AddFlag("vessel", "NAME|FILE",
+              "a built-in model (" + built_in_names +
+                  "see sim_core/anatomy/built_in_vessels.h) or a centreline JSON file (default: "
+                  "the config's task.vessel)",
+              "");
   cli.AddFlag("wire", "NAME|FILE", "radifocus_m, steve_parity or a WireConfig text file",
               "radifocus_m");
   cli.AddFlag("config", "FILE", "actor config whose task and sim blocks are used",
