@@ -245,6 +245,41 @@ LumenQuery VesselTree::QueryNear(int segment, const Vec3& p) const {
   return best;
 }
 
+int VesselTree::CandidatesNear(int segment, const Vec3& centre_mm, const LumenQuery& at_centre,
+                               double radius_mm, int capacity, int* out) const {
+  // Within R of the centre the best margin is at least floor = m0 - L R, m0 the centre's
+  // best: a tube's margin r(t(p)) - |p - axis(t(p))| is L-Lipschitz with L = 1 + its taper
+  // |rb - ra| / |b - a|. Another tube's margin there is at most bound - |p - c| <=
+  // bound - |centre - c| + R; where that is below the floor it can never win or tie. Kept:
+  // |centre - c| <= bound + R - floor (1 nm of slack for round-off).
+  const Segment& best = segments_[at_centre.segment];
+  const double taper = std::abs(best.rb_mm - best.ra_mm) / (best.b_mm - best.a_mm).norm();
+  const double floor_mm = at_centre.margin_mm - (1 + taper) * radius_mm - 1e-6;
+  int count = 0;
+  auto keep = [&](int s) {
+    if (count < capacity) out[count] = s;
+    ++count;
+  };
+  keep(segment);
+  for (int n : segments_[segment].near) {
+    const Segment& s = segments_[n];
+    const double reach_mm = s.bound_mm + radius_mm - floor_mm;
+    if (reach_mm < 0 || (centre_mm - s.centre_mm).squaredNorm() > reach_mm * reach_mm) continue;
+    keep(n);
+  }
+  return count;
+}
+
+LumenQuery VesselTree::QueryCandidates(const int* candidates, int count, const Vec3& p) const {
+  LumenQuery best = QuerySegment(candidates[0], p);
+  for (int k = 1; k < count; ++k) {
+    if (CannotBeat(candidates[k], p, best.margin_mm)) continue;
+    const LumenQuery q = QuerySegment(candidates[k], p);
+    if (q.margin_mm > best.margin_mm) best = q;
+  }
+  return best;
+}
+
 LumenQuery VesselTree::Track(int segment, const Vec3& p, int max_hops) const {
   LumenQuery best = QueryNear(segment, p);
   for (int hop = 1; hop < max_hops && best.segment != segment; ++hop) {

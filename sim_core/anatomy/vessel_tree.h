@@ -90,6 +90,17 @@ class VesselTree {
   LumenQuery QuerySegment(int segment, const Vec3& p_mm) const;
   // Best (largest margin) of `segment` and its near set (two hops).
   LumenQuery QueryNear(int segment, const Vec3& p_mm) const;
+  // The segments that can hold QueryNear(segment, p) for every p within radius_mm of
+  // centre_mm, given `at_centre` = QueryNear(segment, centre_mm): `segment` first, then those
+  // of its near set that the bounding spheres do not rule out, in QueryNear's order. A point
+  // that moves little is then queried against these few tubes with QueryNear's result.
+  // Writes at most `capacity` into `out` and returns how many qualify (more than capacity:
+  // the list is incomplete, query the near set).
+  int CandidatesNear(int segment, const Vec3& centre_mm, const LumenQuery& at_centre,
+                     double radius_mm, int capacity, int* out) const;
+  // QueryNear restricted to a CandidatesNear list: equal to it for the points within the
+  // list's radius of its centre.
+  LumenQuery QueryCandidates(const int* candidates, int count, const Vec3& p_mm) const;
   // Walks from `segment` towards the point through neighbours until the best segment stops
   // changing (at most max_hops hops). The result is topologically connected to the start.
   LumenQuery Track(int segment, const Vec3& p_mm, int max_hops = 4) const;

@@ -49,6 +49,17 @@ void BandSystem::AddResidualFixed(const int* dofs, const double* J, const double
   // arithmetic.
   const Eigen::Matrix<double, K, K> h = jac.transpose().lazyProduct(jac);
   for (int c = 0; c < K; ++c) gradient_[dofs[c]] += g[c];
+  // Consecutive free DOFs (a vertex residual away from the base): one dense block, whose
+  // lower triangle is column c's entries c..K-1 of the band, contiguous in memory.
+  bool consecutive = dofs[K - 1] < num_free_;
+  for (int c = 1; c < K && consecutive; ++c) consecutive = dofs[c] == dofs[0] + c;
+  if (consecutive) {
+    double* column = &Band(dofs[0], dofs[0]);
+    for (int c = 0; c < K; ++c, column += kHalfBandwidth + 1) {
+      for (int e = c; e < K; ++e) column[e - c] += h(e, c);
+    }
+    return;
+  }
   for (int c = 0; c < K; ++c) {
     const int dc = dofs[c];
     if (dc >= num_free_) continue;

@@ -5,13 +5,34 @@
 
 namespace gw::sim {
 
+void LumenCandidates::Set(const VesselTree& vessel, int i, int segment, const Vec3& centre,
+                          const LumenQuery& at_centre) {
+  const int count =
+      vessel.CandidatesNear(segment, centre, at_centre, kRadiusMm, kCapacity, segments_[i].data());
+  count_[i] = count <= kCapacity ? count : 0;
+  segment_[i] = segment;
+  centre_mm_[i] = centre;
+}
+
+LumenQuery LumenCandidates::Query(const VesselTree& vessel, int i, int segment,
+                                  const Vec3& p) const {
+  if (count_[i] > 0 && segment == segment_[i] &&
+      (p - centre_mm_[i]).squaredNorm() <= kRadiusMm * kRadiusMm) {
+    return vessel.QueryCandidates(segments_[i].data(), count_[i], p);
+  }
+  return vessel.QueryNear(segment, p);
+}
+
 void LagContact(const StepParameters& p, const WireModel& model, const VesselTree* vessel,
                 const std::vector<int>& segment, const std::vector<Vec3>& x_n, int free_nodes,
-                std::vector<double>* lambda_n, std::vector<Vec3>* normal_n) {
+                std::vector<double>* lambda_n, std::vector<Vec3>* normal_n,
+                LumenCandidates* candidates) {
   for (int i = 0; i < free_nodes; ++i) {
     (*lambda_n)[i] = 0;
+    candidates->Clear(i);
     if (!p.contact || !vessel) continue;
     const LumenQuery q = vessel->QueryNear(segment[i], x_n[i]);
+    candidates->Set(*vessel, i, segment[i], x_n[i], q);
     const double gap = q.margin_mm - model.contact_radius_mm;
     (*lambda_n)[i] = gap < 0 ? -p.contact_stiffness_n_mm * gap : 0.0;
     (*normal_n)[i] = q.outward;
@@ -22,12 +43,13 @@ void AddContactAndFriction(bool full, bool with_dynamics, const StepParameters& 
                            const WireModel& model, const VesselTree& vessel,
                            const std::vector<int>& segment, const std::vector<Vec3>& x,
                            const std::vector<Vec3>& x_n, const std::vector<double>& lambda_n,
-                           const std::vector<Vec3>& normal_n, int free_nodes, BandSystem* system) {
+                           const std::vector<Vec3>& normal_n, const LumenCandidates& candidates,
+                           int free_nodes, BandSystem* system) {
   const double k = p.contact_stiffness_n_mm;
   const double sk = std::sqrt(k);
   const double eps = p.friction_smoothing_mm_s * p.h_s;
   for (int i = 0; i < free_nodes; ++i) {
-    const LumenQuery q = vessel.QueryNear(segment[i], x[i]);
+    const LumenQuery q = candidates.Query(vessel, i, segment[i], x[i]);
     const double gap = q.margin_mm - model.contact_radius_mm;
     if (gap < 0) {
       if (full) {

@@ -34,12 +34,14 @@ RodStepper::RodStepper(const WireModel& model, const VesselTree* vessel, LinearS
       ref_twist_n_(model.num_nodes()),
       lambda_n_(model.num_nodes(), 0.0),
       normal_n_(model.num_nodes(), Vec3::Zero()),
+      candidates_(model.num_nodes()),
+      edges_(model.num_nodes()),
       damping_start_(6 * model.num_nodes(), 0.0) {}
 
 double RodStepper::ElasticEnergy(const RodState& state) {
   double energy = 0;
   ElasticResiduals(model_, state.num_active, state.x_mm, state.theta_rad, state.d1,
-                   state.ref_twist_rad, false,
+                   state.ref_twist_rad, false, &edges_,
                    [&](int rows, int, const int*, const double*, const double* r) {
                      for (int a = 0; a < rows; ++a) energy += 0.5 * r[a] * r[a];
                    });
@@ -53,7 +55,7 @@ double RodStepper::ElasticGradient(const RodState& state, std::vector<double>* g
   if (hessian) hessian->assign(static_cast<size_t>(dofs_total) * dofs_total, 0.0);
   double energy = 0;
   ElasticResiduals(model_, state.num_active, state.x_mm, state.theta_rad, state.d1,
-                   state.ref_twist_rad, true,
+                   state.ref_twist_rad, true, &edges_,
                    [&](int rows, int k, const int* dofs, const double* J, const double* r) {
                      for (int a = 0; a < rows; ++a) energy += 0.5 * r[a] * r[a];
                      for (int c = 0; c < k; ++c) {
@@ -72,13 +74,14 @@ double RodStepper::ElasticGradient(const RodState& state, std::vector<double>* g
 void RodStepper::RecordDampingReference(const RodState& state) {
   int row = 0;
   ElasticResiduals(model_, state.num_active, x_n_, theta_n_, state.d1, state.ref_twist_rad, false,
-                   [&](int rows, int, const int*, const double*, const double* r) {
+                   &edges_, [&](int rows, int, const int*, const double*, const double* r) {
                      for (int a = 0; a < rows; ++a) damping_start_[row++] = r[a];
                    });
 }
 
-double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalForces& external,
-                            const RodState& state, bool with_dynamics) {
+double RodStepper::Evaluate(Mode mode, Frames frames, const StepParameters& p,
+                            const ExternalForces& external, const RodState& state,
+                            bool with_dynamics) {
   const int n = state.num_active;
   const int free_nodes = n - 2;
   const bool full = mode == Mode::kFull;
@@ -88,9 +91,10 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
   // At an iterate the state's frames belong to x_trial_; in a line search they are first
   // transported to the trial positions, so the energy searched is the one whose gradient
   // the Newton direction came from.
-  if (!full) TransportFrames(state);
-  const std::vector<Vec3>& d1s = full ? state.d1 : d1_trial_;
-  const std::vector<double>& twists = full ? state.ref_twist_rad : ref_twist_trial_;
+  const bool transported = frames == Frames::kTransported;
+  if (transported) TransportFrames(state);
+  const std::vector<Vec3>& d1s = transported ? d1_trial_ : state.d1;
+  const std::vector<double>& twists = transported ? ref_twist_trial_ : state.ref_twist_rad;
   // Stiffness damping beta/(2h) |r(q) - r(q_n)|^2 on the same residuals: a damping of strain
   // rates, so it resists deforming the wire and never moving or turning it rigidly. (Damping
   // the residuals linearised at q_n, beta/(2h) |J_n dq|^2, does resist finite rotations: with
@@ -103,7 +107,7 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
   const double s2 = damped ? damping_weight_ : 0.0;
   const double c = std::sqrt(1 + s2);
   int row = 0;
-  ElasticResiduals(model_, n, x_trial_, theta_trial_, d1s, twists, full,
+  ElasticResiduals(model_, n, x_trial_, theta_trial_, d1s, twists, full, &edges_,
                    [&](int rows, int k, const int* dofs, const double* J, const double* r) {
                      double e = 0;
                      double rc[BandSystem::kMaxResidualRows];
@@ -151,7 +155,7 @@ double RodStepper::Evaluate(Mode mode, const StepParameters& p, const ExternalFo
 
   if (p.contact && vessel_) {
     AddContactAndFriction(full, with_dynamics, p, model_, *vessel_, state.segment, x_trial_, x_n_,
-                          lambda_n_, normal_n_, free_nodes, &system_);
+                          lambda_n_, normal_n_, candidates_, free_nodes, &system_);
   }
 
   if (!external.force_n.empty()) {
@@ -200,8 +204,16 @@ bool RodStepper::Minimise(const StepParameters& p, const ExternalForces& externa
   std::copy(state->theta_rad.begin(), state->theta_rad.begin() + n - 1, theta_trial_.begin());
   last_iterations_ = 0;
   last_converged_ = false;
+  // Whether system_ holds the full evaluation at x_trial_ with the state's frames. The line
+  // search's first trial (alpha = 1, accepted in nearly every iteration) is evaluated in
+  // full, so once accepted it is the next iteration's system, not assembled a second time.
+  bool full_at_trial = false;
+  system_at_result_ = false;
   for (int it = 0; it < iterations; ++it) {
-    const double e0 = Evaluate(Mode::kFull, p, external, *state, with_dynamics);
+    const double e0 =
+        full_at_trial ? system_.energy()
+                      : Evaluate(Mode::kFull, Frames::kState, p, external, *state, with_dynamics);
+    full_at_trial = true;
     if (!std::isfinite(e0)) return false;
     if (!system_.Solve(&dq_)) return false;
     double slope = 0, step = 0;
@@ -224,9 +236,12 @@ bool RodStepper::Minimise(const StepParameters& p, const ExternalForces& externa
         for (int a = 0; a < 3; ++a) x_trial_[i][a] = x_before_[i][a] + alpha * dq_[4 * i + a];
         theta_trial_[i] = theta_before_[i] + alpha * dq_[4 * i + 3];
       }
-      const double e1 = Evaluate(Mode::kEnergy, p, external, *state, with_dynamics);
+      const double e1 = Evaluate(ls == 0 ? Mode::kFull : Mode::kEnergy, Frames::kTransported, p,
+                                 external, *state, with_dynamics);
+      full_at_trial = false;
       if (std::isfinite(e1) && e1 <= e0 + 1e-4 * alpha * slope) {
         accepted = true;
+        full_at_trial = ls == 0;
         break;
       }
       // Minimum of the quadratic through e0, slope and e1, kept within [0.1, 0.5] alpha.
@@ -244,13 +259,14 @@ bool RodStepper::Minimise(const StepParameters& p, const ExternalForces& externa
       if (step * 1e-3 < p.newton_step_tolerance) break;
       return false;
     }
-    // The accepted trial's frames (transported in its energy evaluation) become the state's.
+    // The accepted trial's frames (transported in its evaluation) become the state's.
     std::copy(d1_trial_.begin(), d1_trial_.begin() + n - 1, state->d1.begin());
     std::copy(ref_twist_trial_.begin(), ref_twist_trial_.begin() + n, state->ref_twist_rad.begin());
     if (alpha * step < p.newton_step_tolerance) break;
   }
   std::copy(x_trial_.begin(), x_trial_.begin() + n, state->x_mm.begin());
   std::copy(theta_trial_.begin(), theta_trial_.begin() + n - 1, state->theta_rad.begin());
+  system_at_result_ = full_at_trial;
   return true;
 }
 
@@ -266,7 +282,8 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
 
   // Lagged contact normals and forces for friction.
   const int free_nodes = n - 2;
-  LagContact(p, model_, vessel_, state->segment, x_n_, free_nodes, &lambda_n_, &normal_n_);
+  LagContact(p, model_, vessel_, state->segment, x_n_, free_nodes, &lambda_n_, &normal_n_,
+             &candidates_);
 
   // Constant Hessian part: the inertia diagonal. The stiffness damping is evaluated per
   // iterate, against the residuals at the start of the sub-step.
@@ -303,6 +320,7 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
     std::copy(ref_twist_trial_.begin(), ref_twist_trial_.begin() + n, state->ref_twist_rad.begin());
   }
 
+  base_force_ready_ = false;
   const bool ok = Minimise(p, external, true, p.max_newton_iterations, state);
   bool finite = ok;
   for (int i = 0; ok && i < n; ++i) finite = finite && state->x_mm[i].allFinite();
@@ -319,8 +337,10 @@ bool RodStepper::Substep(const StepParameters& p, const DirichletTarget& target,
   for (int j = 0; j + 1 < n; ++j) {
     state->theta_rate_rad_s[j] = (state->theta_rad[j] - theta_n_[j]) / h;
   }
-  // Contact forces of the new state, and segment tracking.
+  // Contact forces of the new state, and segment tracking (which leaves system_ as it is:
+  // contact acts on free nodes only, the base force on the Dirichlet ones).
   RecordContactForces(p, model_, vessel_, x_n_, lambda_n_, normal_n_, free_nodes, state);
+  base_force_ready_ = system_at_result_;
   state->time_s += h;
   return true;
 }
@@ -330,7 +350,9 @@ double RodStepper::BaseForce(const StepParameters& p, const ExternalForces& exte
   // The elastic + damping gradient on the Dirichlet DOFs, at the state the last sub-step
   // ended in (x_trial_ and the sub-step's start copies are still those of that sub-step).
   const int n = state.num_active;
-  Evaluate(Mode::kFull, p, external, state, true);
+  // Minimise usually ended on a full evaluation at the state it returned: it is this one.
+  if (!base_force_ready_) Evaluate(Mode::kFull, Frames::kState, p, external, state, true);
+  base_force_ready_ = false;
   Vec3 reaction = Vec3::Zero();
   for (int node = n - 2; node < n; ++node) {
     for (int a = 0; a < 3; ++a) reaction[a] += system_.gradient()[4 * node + a];
@@ -342,6 +364,7 @@ bool RodStepper::SolveStatic(const StepParameters& p, const ExternalForces& exte
                              int iterations, RodState* state) {
   StepParameters q = p;
   q.newton_step_tolerance = std::min(p.newton_step_tolerance, 1e-9);
+  base_force_ready_ = false;
   return Minimise(q, external, false, iterations, state);
 }
 

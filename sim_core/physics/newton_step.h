@@ -23,6 +23,8 @@
 
 #include "sim_core/anatomy/vessel_tree.h"
 #include "sim_core/physics/band_system.h"
+#include "sim_core/physics/contact.h"
+#include "sim_core/physics/rod_energy.h"
 #include "sim_core/physics/rod_state.h"
 #include "sim_core/physics/step_parameters.h"
 #include "sim_core/physics/wire_model.h"
@@ -56,7 +58,10 @@ class RodStepper {
 
  private:
   enum class Mode { kEnergy, kFull };
-  double Evaluate(Mode mode, const StepParameters& p, const ExternalForces& external,
+  // Which twist frames the evaluation at x_trial_ uses: the state's (an iterate, whose frames
+  // the state holds) or the state's transported to x_trial_ (a line-search trial).
+  enum class Frames { kState, kTransported };
+  double Evaluate(Mode mode, Frames frames, const StepParameters& p, const ExternalForces& external,
                   const RodState& state, bool with_dynamics);
   void RecordDampingReference(const RodState& state);
   // Frames of the state (at x_before_) parallel-transported to x_trial_, into *_trial_.
@@ -77,11 +82,17 @@ class RodStepper {
   std::vector<double> ref_twist_n_;
   std::vector<double> lambda_n_;  // lagged contact normal force per node
   std::vector<Vec3> normal_n_;    // lagged contact normal per node
+  LumenCandidates candidates_;    // per node, the tubes its contact query can return
+  std::vector<EdgeFrame> edges_;  // ElasticResiduals' scratch
   // The elastic residuals r(q_n) at the start of the sub-step, in ElasticResiduals' order.
   std::vector<double> damping_start_;
   double damping_weight_ = 0;
   int last_iterations_ = 0;
   bool last_converged_ = false;
+  // Minimise's last result is the state system_ was last evaluated at, in full.
+  bool system_at_result_ = false;
+  // ... and that was the last Substep's, so BaseForce need not evaluate it again.
+  bool base_force_ready_ = false;
 };
 
 }  // namespace gw::sim

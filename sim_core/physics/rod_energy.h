@@ -23,23 +23,42 @@ namespace gw::sim {
 // against finite differences of the transported frames in rod_physics_test.
 inline constexpr double kReferenceTwistSign = 1.0;
 
+// What the residuals need of one edge: its unit tangent and length, and its material frame
+// (m1, m2) at its twist angle about the reference d1 re-orthogonalised to the tangent. Each
+// edge serves two vertices; computed once per edge instead of twice (perf, random actions on
+// the liver: the frames' sin/cos alone were 5 % of the time).
+struct EdgeFrame {
+  Vec3 t;
+  double length_mm = 0;
+  Vec3 m1, m2;
+};
+
 // Emits every elastic residual (stretch per edge, bend x2 and twist per vertex) of the active
 // wire as emit(rows, k, dofs, J, r); J is row-major rows x k, only filled if `jacobian`.
+// `edges` is scratch of at least n - 1 entries.
 template <class Emit>
 void ElasticResiduals(const WireModel& model, int n, const std::vector<Vec3>& x,
                       const std::vector<double>& theta, const std::vector<Vec3>& d1s,
-                      const std::vector<double>& ref_twist, bool jacobian, Emit&& emit) {
+                      const std::vector<double>& ref_twist, bool jacobian,
+                      std::vector<EdgeFrame>* edges, Emit&& emit) {
   int dofs[BandSystem::kMaxResidualDofs];
   double J[BandSystem::kMaxResidualRows * BandSystem::kMaxResidualDofs];
   double r[BandSystem::kMaxResidualRows];
+  for (int j = 0; j + 1 < n; ++j) {
+    EdgeFrame& f = (*edges)[j];
+    const Vec3 e = x[j + 1] - x[j];
+    f.length_mm = e.norm();
+    f.t = e / f.length_mm;
+    const Vec3 d1 = (d1s[j] - d1s[j].dot(f.t) * f.t).normalized();
+    MaterialFrame(f.t, d1, theta[j], &f.m1, &f.m2);
+  }
   // Stretch: r = sqrt(EA / l0) (|e| - l0). The edge between the two Dirichlet nodes is fixed.
   for (int j = 0; j + 2 < n; ++j) {
-    const Vec3 e = x[j + 1] - x[j];
-    const double l = e.norm(), l0 = model.rest_length_mm[j];
+    const double l = (*edges)[j].length_mm, l0 = model.rest_length_mm[j];
     const double w = std::sqrt(model.axial_stiffness_n[j] / l0);
     r[0] = w * (l - l0);
     if (jacobian) {
-      const Vec3 t = e / l;
+      const Vec3& t = (*edges)[j].t;
       for (int a = 0; a < 3; ++a) {
         dofs[a] = 4 * j + a;
         dofs[3 + a] = 4 * (j + 1) + a;
@@ -50,13 +69,14 @@ void ElasticResiduals(const WireModel& model, int n, const std::vector<Vec3>& x,
     emit(1, 6, dofs, J, r);
   }
   // Bending (both sides) and twist of a vertex as one 5-row residual over 11 DOFs:
-  // x_{i-1}, x_i, x_{i+1}, theta_{i-1}, theta_i. Bending is written in material
-  // coordinates, r = wb ((kb.m2, -kb.m1) - (k1, k2)) per adjacent edge (rows 0-1, 2-3), as in
-  // Bergou et al. 2008: invariant under rigid motions, so the stiffness damping on these
+  // x_{i-1}, theta_{i-1}, x_i, theta_i, x_{i+1}, in that order the consecutive DOFs
+  // 4(i-1) .. 4(i-1)+10, so the band assembles them as one dense block. Bending is written in
+  // material coordinates, r = wb ((kb.m2, -kb.m1) - (k1, k2)) per adjacent edge (rows 0-1, 2-3), as
+  // in Bergou et al. 2008: invariant under rigid motions, so the stiffness damping on these
   // residuals does not resist turning a strained wire as a whole. Row 4 is twist.
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 a = x[i] - x[i - 1], b = x[i + 1] - x[i];
-    const double la = a.norm(), lb_edge = b.norm();
+    const double la = (*edges)[i - 1].length_mm, lb_edge = (*edges)[i].length_mm;
     Vec3 kb;
     Mat3 dkb_da, dkb_db;
     CurvatureBinormal(a, b, &kb, jacobian ? &dkb_da : nullptr, &dkb_db);
@@ -66,23 +86,15 @@ void ElasticResiduals(const WireModel& model, int n, const std::vector<Vec3>& x,
     const double lb = i == n - 2 ? 0.5 * model.rest_length_mm[i - 1] : l0;
     const double wb = std::sqrt(model.bending_stiffness_n_mm2[i] / (2.0 * lb));
     const Eigen::Vector4d& k = model.rest_material_curvature[i];
+    // Columns of the vertex residual's J.
+    constexpr int kPrev = 0, kThetaPrev = 3, kMid = 4, kThetaNext = 7, kNext = 8;
     if (jacobian) {
-      for (int a3 = 0; a3 < 3; ++a3) {
-        dofs[a3] = 4 * (i - 1) + a3;
-        dofs[3 + a3] = 4 * i + a3;
-        dofs[6 + a3] = 4 * (i + 1) + a3;
-      }
-      dofs[9] = 4 * (i - 1) + 3;
-      dofs[10] = 4 * i + 3;
+      for (int c = 0; c < 11; ++c) dofs[c] = 4 * (i - 1) + c;
       std::fill(J, J + 5 * 11, 0.0);
     }
     for (int side = 0; side < 2; ++side) {
-      const int j = i - 1 + side;
-      const Vec3 t = side == 0 ? Vec3(a / la) : Vec3(b / lb_edge);
-      // Reference frame re-orthogonalised to the current tangent.
-      const Vec3 d1 = (d1s[j] - d1s[j].dot(t) * t).normalized();
-      Vec3 m1, m2;
-      MaterialFrame(t, d1, theta[j], &m1, &m2);
+      const Vec3& m1 = (*edges)[i - 1 + side].m1;
+      const Vec3& m2 = (*edges)[i - 1 + side].m2;
       r[2 * side] = wb * (kb.dot(m2) - k[2 * side]);
       r[2 * side + 1] = wb * (-kb.dot(m1) - k[2 * side + 1]);
       if (!jacobian) continue;
@@ -95,15 +107,16 @@ void ElasticResiduals(const WireModel& model, int n, const std::vector<Vec3>& x,
       double* J0 = J + (2 * side) * 11;
       double* J1 = J + (2 * side + 1) * 11;
       for (int col = 0; col < 3; ++col) {
-        J0[col] = -g2a[col];
-        J0[3 + col] = g2a[col] - g2b[col];
-        J0[6 + col] = g2b[col];
-        J1[col] = -g1a[col];
-        J1[3 + col] = g1a[col] - g1b[col];
-        J1[6 + col] = g1b[col];
+        J0[kPrev + col] = -g2a[col];
+        J0[kMid + col] = g2a[col] - g2b[col];
+        J0[kNext + col] = g2b[col];
+        J1[kPrev + col] = -g1a[col];
+        J1[kMid + col] = g1a[col] - g1b[col];
+        J1[kNext + col] = g1b[col];
       }
-      J0[9 + side] = -wb * kb.dot(m1);
-      J1[9 + side] = -wb * kb.dot(m2);
+      const int theta_column = side == 0 ? kThetaPrev : kThetaNext;
+      J0[theta_column] = -wb * kb.dot(m1);
+      J1[theta_column] = -wb * kb.dot(m2);
     }
     // Twist: r = sqrt(GJ / l0) (theta_i - theta_{i-1} + reference twist m_i). With frames
     // transported in time, m_i changes with the edges (Bergou et al. 2008, section 6):
@@ -115,12 +128,12 @@ void ElasticResiduals(const WireModel& model, int n, const std::vector<Vec3>& x,
       const Vec3 dm_db = kReferenceTwistSign * kb / (2 * lb_edge);
       double* Jr = J + 4 * 11;
       for (int a3 = 0; a3 < 3; ++a3) {
-        Jr[a3] = -wt * dm_da[a3];
-        Jr[3 + a3] = wt * (dm_da[a3] - dm_db[a3]);
-        Jr[6 + a3] = wt * dm_db[a3];
+        Jr[kPrev + a3] = -wt * dm_da[a3];
+        Jr[kMid + a3] = wt * (dm_da[a3] - dm_db[a3]);
+        Jr[kNext + a3] = wt * dm_db[a3];
       }
-      Jr[9] = -wt;
-      Jr[10] = wt;
+      Jr[kThetaPrev] = -wt;
+      Jr[kThetaNext] = wt;
     }
     emit(5, 11, dofs, J, r);
   }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <random>
 
 #include "sim_core/anatomy/porcine_liver.h"
 #include "sim_core/anatomy/vessel_file.h"
@@ -314,6 +315,50 @@ TEST(VesselTree, AlongEveryRouteOfTheLiverANodeSeesTheWholeLumen) {
     }
     EXPECT_LT(worst_hidden_mm, 1e-9) << liver.branches()[b].name;
   }
+}
+
+TEST(VesselTree, CandidateListsGiveQueryNearsAnswerWithinTheirRadius) {
+  // Along every route of the liver (centreline, halfway and near the wall), a list built at a
+  // point answers every query within its radius exactly as the near set does (same segment,
+  // same margin, bit for bit), including points on the radius itself, and it holds fewer
+  // tubes than the near set.
+  const VesselTree liver(PorcineLiverV2());
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss(0, 1);
+  std::uniform_real_distribution<double> unit(0, 1);
+  constexpr double kRadiusMm = 1.0;
+  constexpr int kCapacity = 64;
+  long queries = 0, listed = 0, near_set = 0;
+  for (size_t b = 1; b < liver.branches().size(); ++b) {
+    for (double offset : {0.0, 0.5, 0.95}) {
+      int segment = liver.insertion_segment();
+      for (const Vec3& centre : RoutePath(liver, static_cast<int>(b), offset, 1.0)) {
+        segment = liver.Track(segment, centre).segment;
+        const LumenQuery at_centre = liver.QueryNear(segment, centre);
+        int list[kCapacity];
+        const int count =
+            liver.CandidatesNear(segment, centre, at_centre, kRadiusMm, kCapacity, list);
+        ASSERT_LE(count, kCapacity);
+        ASSERT_EQ(list[0], segment);
+        listed += count;
+        near_set += 1 + static_cast<long>(liver.segments()[segment].near.size());
+        for (int k = 0; k < 6; ++k) {
+          const Vec3 direction = Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+          // Uniform in the ball, and once on its surface.
+          const double distance = k == 0 ? kRadiusMm : kRadiusMm * std::cbrt(unit(rng));
+          const Vec3 p = centre + distance * direction;
+          const LumenQuery expected = liver.QueryNear(segment, p);
+          const LumenQuery got = liver.QueryCandidates(list, count, p);
+          ASSERT_EQ(got.segment, expected.segment) << liver.branches()[b].name;
+          ASSERT_EQ(got.margin_mm, expected.margin_mm) << liver.branches()[b].name;
+          ++queries;
+        }
+      }
+    }
+  }
+  EXPECT_GT(queries, 1000);
+  // The point of the lists: far fewer tubes per query than the near set.
+  EXPECT_LT(2 * listed, near_set) << listed << " listed against " << near_set << " near";
 }
 
 TEST(VesselTree, TrackingFollowsTopologyAndNeverJumpsToAnUnconnectedVessel) {
