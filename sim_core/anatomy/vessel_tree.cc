@@ -235,14 +235,19 @@ LumenQuery VesselTree::QueryBranch(int branch, const Vec3& p) const {
   return best;
 }
 
-LumenQuery VesselTree::QueryNear(int segment, const Vec3& p) const {
-  LumenQuery best = QuerySegment(segment, p);
-  for (int n : segments_[segment].near) {
-    if (CannotBeat(n, p, best.margin_mm)) continue;
-    const LumenQuery q = QuerySegment(n, p);
+LumenQuery VesselTree::BestOf(int first, const int* others, int count, const Vec3& p) const {
+  LumenQuery best = QuerySegment(first, p);
+  for (int k = 0; k < count; ++k) {
+    if (CannotBeat(others[k], p, best.margin_mm)) continue;
+    const LumenQuery q = QuerySegment(others[k], p);
     if (q.margin_mm > best.margin_mm) best = q;
   }
   return best;
+}
+
+LumenQuery VesselTree::QueryNear(int segment, const Vec3& p) const {
+  const std::vector<int>& near = segments_[segment].near;
+  return BestOf(segment, near.data(), static_cast<int>(near.size()), p);
 }
 
 int VesselTree::CandidatesNear(int segment, const Vec3& centre_mm, const LumenQuery& at_centre,
@@ -271,13 +276,7 @@ int VesselTree::CandidatesNear(int segment, const Vec3& centre_mm, const LumenQu
 }
 
 LumenQuery VesselTree::QueryCandidates(const int* candidates, int count, const Vec3& p) const {
-  LumenQuery best = QuerySegment(candidates[0], p);
-  for (int k = 1; k < count; ++k) {
-    if (CannotBeat(candidates[k], p, best.margin_mm)) continue;
-    const LumenQuery q = QuerySegment(candidates[k], p);
-    if (q.margin_mm > best.margin_mm) best = q;
-  }
-  return best;
+  return BestOf(candidates[0], candidates + 1, count - 1, p);
 }
 
 LumenQuery VesselTree::Track(int segment, const Vec3& p, int max_hops) const {

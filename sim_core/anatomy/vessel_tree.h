@@ -128,6 +128,9 @@ class VesselTree {
   void TubeBounds(bool reachable_only, Vec3* lo_mm, Vec3* hi_mm) const;
   // The best tube of one branch (set-up checks).
   LumenQuery QueryBranch(int branch, const Vec3& p_mm) const;
+  // The largest margin of `first` and `others` in that order, the first of equals winning:
+  // QueryNear and QueryCandidates both, so a candidate list gives the near set's answer.
+  LumenQuery BestOf(int first, const int* others, int count, const Vec3& p_mm) const;
   // True if no point of the segment's tube can have a margin above margin_mm at p.
   bool CannotBeat(int segment, const Vec3& p_mm, double margin_mm) const;
 
