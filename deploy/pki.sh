@@ -24,7 +24,7 @@
 #
 # Roles and what they may do (only testbench and teleop may command the wire, only the
 # manipulator hears the commands, the monitor only reads):
-#   learner      publishes PolicyWeights, TrainingStats, ActorControl; reads the actors' topics
+#   learner      publishes PolicyWeights, TrainingStats, ActorControl, IngestGate; reads the actors' topics
 #   actor        publishes EpisodeChunk, ActorStatus, EvalResult; reads PolicyWeights etc.
 #   tracker      publishes TrackingPoints; reads FluoroFrame
 #   testbench    publishes ManipulatorCommand, BenchEpisodeChunk; reads tracking, state, weights
@@ -43,12 +43,12 @@ command -v openssl >/dev/null || die "openssl not found (Debian package openssl)
 
 rl=gw/rl tb=gw/tb
 all_topics="$rl/EpisodeChunk $rl/BenchEpisodeChunk $rl/PolicyWeights $rl/ActorStatus \
-$rl/ActorControl $rl/EvalResult $rl/TrainingStats $tb/FluoroFrame $tb/TrackingPoints \
+$rl/ActorControl $rl/EvalResult $rl/TrainingStats $rl/IngestGate $tb/FluoroFrame $tb/TrackingPoints \
 $tb/ManipulatorCommand $tb/ManipulatorState"
 roles="learner actor tracker testbench manipulator teleop twin monitor"
 publishes() {
   case "$1" in
-    learner) echo "$rl/PolicyWeights $rl/TrainingStats $rl/ActorControl" ;;
+    learner) echo "$rl/PolicyWeights $rl/TrainingStats $rl/ActorControl $rl/IngestGate" ;;
     actor) echo "$rl/EpisodeChunk $rl/ActorStatus $rl/EvalResult" ;;
     tracker) echo "$tb/TrackingPoints" ;;
     testbench) echo "$tb/ManipulatorCommand $rl/BenchEpisodeChunk" ;;
@@ -61,7 +61,7 @@ publishes() {
 subscribes() {
   case "$1" in
     learner) echo "$rl/EpisodeChunk $rl/BenchEpisodeChunk $rl/ActorStatus $rl/EvalResult" ;;
-    actor) echo "$rl/PolicyWeights $rl/ActorControl $rl/TrainingStats" ;;
+    actor) echo "$rl/PolicyWeights $rl/ActorControl $rl/TrainingStats $rl/IngestGate" ;;
     tracker) echo "$tb/FluoroFrame" ;;
     testbench) echo "$tb/TrackingPoints $tb/ManipulatorState $tb/FluoroFrame $rl/PolicyWeights" ;;
     manipulator) echo "$tb/ManipulatorCommand $tb/TrackingPoints" ;;

@@ -58,7 +58,7 @@ add_library(training_run STATIC
 target_link_libraries(training_run PUBLIC learning opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 target_compile_options(training_run PRIVATE ${GWNAV_WARNINGS})
 
-add_library(learner_node STATIC node/learner_node.cc)
+add_library(learner_node STATIC node/ingest_gate_rule.cc node/learner_node.cc)
 target_link_libraries(learner_node PUBLIC training_run learner_wire idl runtime)
 target_compile_options(learner_node PRIVATE ${GWNAV_WARNINGS})
 

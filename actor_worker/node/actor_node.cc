@@ -53,6 +53,9 @@ class ActorNode {
   void TrainingEpisode();
   void EvaluationEpisode(const EvaluationRequest& request);
   void FlushBuffered();
+  // Whether the learner's gw/rl/IngestGate lets a training episode start: the newest gate
+  // sample, and open while no learner publishes one (an older learner, or none matched).
+  bool IntakeOpen();
   bool Send(const gw::learner::Episode& e);
   std::unique_ptr<gw::learner::Policy> CurrentPolicy();
 
@@ -63,6 +66,7 @@ class ActorNode {
   gw::dds::Reader<wire::PolicyWeights> weights_reader_;
   gw::dds::Reader<wire::ActorControl> control_reader_;
   gw::dds::Reader<wire::TrainingStats> stats_reader_;
+  gw::dds::Reader<wire::IngestGate> gate_reader_;
   gw::dds::Writer<wire::EpisodeChunk> chunk_writer_;
   gw::dds::Writer<wire::ActorStatus> status_writer_;
   gw::dds::Writer<wire::EvalResult> eval_writer_;
@@ -89,6 +93,8 @@ class ActorNode {
   std::unique_ptr<gw::learner::Policy> policy_;  // main thread
   std::deque<gw::learner::Episode> buffered_;
   uint64_t next_chunk_seq_ = 0;
+  bool gate_open_ = true;       // the newest IngestGate sample (main thread)
+  double intake_closed_s_ = 0;  // spent waiting for the gate (main thread)
   // Episode ids count up from the actor's start time in microseconds, so that (actor id,
   // episode id) names one episode over the whole run, across restarts of this actor: the
   // learner's episodes.csv can then show that no episode was inserted twice.
@@ -112,10 +118,11 @@ ActorNode::ActorNode(const ActorNodeOptions& o, std::unique_ptr<NavigationTask> 
       weights_reader_(participant_.MakeReader<wire::PolicyWeights>()),
       control_reader_(participant_.MakeReader<wire::ActorControl>()),
       stats_reader_(participant_.MakeReader<wire::TrainingStats>()),
+      gate_reader_(participant_.MakeReader<wire::IngestGate>()),
       chunk_writer_(participant_.MakeWriter<wire::EpisodeChunk>()),
       status_writer_(participant_.MakeWriter<wire::ActorStatus>()),
       eval_writer_(participant_.MakeWriter<wire::EvalResult>()),
-      rng_(o.config.seed() != 0 ? o.config.seed() : 0x5851F42D4C957F2Dull * (o.actor_id + 1)),
+      rng_(ActorExplorationSeed(o.config.seed(), o.actor_id)),
       task_fingerprint_(gw::config::TaskFingerprint(o.config.task())),
       task_text_(gw::config::ConfigToText(o.config.task())) {}
 
@@ -272,8 +279,8 @@ bool ActorNode::Send(const gw::learner::Episode& e) {
       gw::learner::SplitEpisode(e, dims_, task_fingerprint_, o_.actor_id, next_episode_id_++,
                                 &next_chunk_seq_, o_.config.max_chunk_bytes());
   for (const wire::EpisodeChunk& chunk : chunks) {
-    // A reliable writer that cannot deliver (the learner's reader is full: its rate limiter
-    // holds us back) returns false after max_blocking_time without keeping the sample.
+    // A reliable writer that cannot deliver (the learner's reader is full: a learner that
+    // stopped taking) returns false after max_blocking_time without keeping the sample.
     while (!chunk_writer_.Write(chunk)) {
       if (stop_ || chunk_writer_.MatchedReaders() == 0) return false;
     }
@@ -292,6 +299,11 @@ void ActorNode::FlushBuffered() {
     }
     buffered_.pop_front();
   }
+}
+
+bool ActorNode::IntakeOpen() {
+  while (auto g = gate_reader_.TakeNext()) gate_open_ = g->open();
+  return gate_open_ || gate_reader_.MatchedWriters() == 0;
 }
 
 void ActorNode::TrainingEpisode() {
@@ -411,6 +423,14 @@ ActorNodeResult ActorNode::Run() {
       chunk_writer_.WaitForMatchedReaders(1, std::chrono::milliseconds(100));
       continue;
     }
+    if (!IntakeOpen()) {
+      // The learner has more episodes than it can take in soon: leave it the CPU. Evaluation
+      // requests and commands are looked at again within 50 ms.
+      const auto t0 = Clock::now();
+      gate_reader_.WaitForData(std::chrono::milliseconds(50));
+      intake_closed_s_ += Seconds(Clock::now() - t0);
+      continue;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       state_ = newest_ ? wire::ACTOR_TRAINING : wire::ACTOR_WAITING_FOR_WEIGHTS;
@@ -428,13 +448,24 @@ ActorNodeResult ActorNode::Run() {
   chunk_writer_.WaitForAcknowledgments(std::chrono::milliseconds(500));
   spdlog::info(
       "actor {} stops: {} training and {} evaluation episodes sent, {} env steps, {} "
-      "dropped unsent, {} failed",
+      "dropped unsent, {} failed; {:.1f} s waiting for the learner's intake to open",
       o_.actor_id, result_.training_episodes, result_.evaluation_episodes, result_.env_steps,
-      result_.episodes_dropped_unsent, result_.failed_episodes);
+      result_.episodes_dropped_unsent, result_.failed_episodes, intake_closed_s_);
   return result_;
 }
 
 }  // namespace
+
+uint64_t ActorTaskSeed(uint64_t config_seed, uint32_t actor_id) {
+  return (config_seed != 0 ? config_seed : 7777) * 1000003ull + actor_id;
+}
+
+uint64_t ActorExplorationSeed(uint64_t config_seed, uint32_t actor_id) {
+  // An odd multiplier times (id + 1) is one-to-one modulo 2^64, so actors of one config seed
+  // never share a stream; the golden-ratio multiplier spreads the config seeds.
+  const uint64_t per_actor = 0x5851F42D4C957F2Dull * (static_cast<uint64_t>(actor_id) + 1);
+  return config_seed == 0 ? per_actor : config_seed * 0x9E3779B97F4A7C15ull + per_actor;
+}
 
 ActorNodeResult RunActorNode(const ActorNodeOptions& options,
                              std::unique_ptr<NavigationTask> task) {

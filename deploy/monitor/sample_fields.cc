@@ -249,6 +249,14 @@ Fields FieldsOf(const rl::TrainingStats& s) {
           {"wall_time_s", Text(s.wall_time_s())}};
 }
 
+Fields FieldsOf(const rl::IngestGate& s) {
+  return {{"open", Text(s.open())},
+          {"waiting_episodes", Text(s.waiting_episodes())},
+          {"close_at_episodes", Text(s.close_at_episodes())},
+          {"open_at_episodes", Text(s.open_at_episodes())},
+          {"gate_seq", Text(s.gate_seq())}};
+}
+
 Fields FieldsOf(const tb::FluoroFrame& s) {
   return {{"frame_seq", Text(s.frame_seq())},
           {"stamp_s", Text(s.stamp_s())},

@@ -24,6 +24,7 @@ Fields FieldsOf(const gw::rl::v2::ActorStatus& sample);
 Fields FieldsOf(const gw::rl::v2::ActorControl& sample);
 Fields FieldsOf(const gw::rl::v2::EvalResult& sample);
 Fields FieldsOf(const gw::rl::v2::TrainingStats& sample);
+Fields FieldsOf(const gw::rl::v2::IngestGate& sample);
 Fields FieldsOf(const gw::tb::v2::FluoroFrame& sample);
 Fields FieldsOf(const gw::tb::v2::TrackingPoints& sample);
 Fields FieldsOf(const gw::tb::v2::ManipulatorCommand& sample);

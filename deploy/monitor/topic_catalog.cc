@@ -78,6 +78,7 @@ const std::vector<TopicEntry>& KnownTopics() {
       EntryFor<rl::ActorControl>("gw::rl::v2::ActorControl"),
       EntryFor<rl::EvalResult>("gw::rl::v2::EvalResult"),
       EntryFor<rl::TrainingStats>("gw::rl::v2::TrainingStats"),
+      EntryFor<rl::IngestGate>("gw::rl::v2::IngestGate"),
       EntryFor<tb::FluoroFrame>("gw::tb::v2::FluoroFrame"),
       EntryFor<tb::TrackingPoints>("gw::tb::v2::TrackingPoints"),
       EntryFor<tb::ManipulatorCommand>("gw::tb::v2::ManipulatorCommand"),

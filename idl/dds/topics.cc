@@ -41,6 +41,7 @@ GW_TOPIC(rl::v2, ActorControl, "gw/rl/ActorControl", "actor_control_writer", "ac
 GW_TOPIC(rl::v2, EvalResult, "gw/rl/EvalResult", "eval_result_writer", "eval_result_reader", false)
 GW_TOPIC(rl::v2, TrainingStats, "gw/rl/TrainingStats", "training_stats_writer",
          "training_stats_reader", false)
+GW_TOPIC(rl::v2, IngestGate, "gw/rl/IngestGate", "ingest_gate_writer", "ingest_gate_reader", false)
 GW_TOPIC(tb::v2, FluoroFrame, "gw/tb/FluoroFrame", "fluoro_frame_writer", "fluoro_frame_reader",
          false)
 GW_TOPIC(tb::v2, TrackingPoints, "gw/tb/TrackingPoints", "tracking_points_writer",

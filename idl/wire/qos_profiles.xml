@@ -204,11 +204,14 @@
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
-    <!-- The reader holds at most 64 chunks the learner has not taken (about four liver episodes
-         per actor of a 15-actor cluster): when the learner's rate limiter makes it stop taking,
-         the writers block within seconds. With 4096 here a 15-actor cluster on 2 cores queued
-         thousands of episodes (minutes of stale data) before any actor felt the limit, and the
-         learner got 1/16 of the CPU (measured: 14 updates/s, 470 env steps/s). -->
+    <!-- The reader holds at most 64 chunks the learner has not taken. The learner takes every
+         chunk and holds the actors back with gw/rl/IngestGate instead (learner_node.h): a full
+         KEEP_ALL reader here refuses each new sample, and Fast DDS 2.9.1 then repairs and refuses
+         it again at once, without end (measured on a 15-actor cluster that the learner held back
+         this way: each chunk sent about 100 times a second, 575 MB/s on loopback). The limit is
+         what holds back writers that do not heed the gate. With 4096 here a 15-actor cluster on
+         2 cores queued thousands of episodes (minutes of stale data) before any actor felt the
+         limit, and the learner got 1/16 of the CPU (measured: 14 updates/s, 470 env steps/s). -->
     <data_reader profile_name="episode_chunk_reader">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -348,6 +351,29 @@
     <data_reader profile_name="eval_result_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- ===== IngestGate: learner -> actors, on every change. The newest one only, and an actor
+         that joins late still gets it (transient-local on both ends). ===== -->
+    <data_writer profile_name="ingest_gate_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ingest_gate_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

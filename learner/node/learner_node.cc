@@ -13,6 +13,7 @@
 
 #include "idl/config/task_fingerprint.h"
 #include "idl/dds/participant.h"
+#include "learner/node/ingest_gate_rule.h"
 #include "learner/run/training_run.h"
 #include "learner/wire/episode_chunks.h"
 #include "learner/wire/policy_weights.h"
@@ -25,8 +26,6 @@ namespace wire = gw::rl::v2;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-// Finished episodes held while the rate limiter makes them wait, before chunks are left in DDS.
-constexpr size_t kMaxWaitingEpisodes = 8;
 // An evaluation request an actor has not started on (no result, not evaluating) is sent again.
 constexpr double kEvaluationResendS = 5;
 // Refusals logged in full; after that, one line per kLogEvery.
@@ -69,6 +68,8 @@ class LearnerNode {
   // the replay at once (a few per minute, nothing for the rate limiter to pace), counted apart.
   void PollBenchChunks();
   void IngestWaiting();
+  // Opens or closes gw/rl/IngestGate by IngestGateRule for the episodes now waiting.
+  void UpdateIngestGate(bool publish_anyway = false);
   void RunUpdates(Clock::duration budget);
   void PublishWeightsIfNew();
   void MaybeOpenRound();
@@ -99,9 +100,13 @@ class LearnerNode {
   gw::dds::Writer<wire::PolicyWeights> weights_writer_;
   gw::dds::Writer<wire::TrainingStats> stats_writer_;
   gw::dds::Writer<wire::ActorControl> control_writer_;
+  gw::dds::Writer<wire::IngestGate> gate_writer_;
 
   std::map<uint32_t, ActorInfo> actors_;
   std::deque<Episode> waiting_;
+  IngestGateRule gate_;
+  uint64_t gate_seq_ = 0;
+  int64_t gate_closings_ = 0;  // of this progress period
   int64_t published_version_ = -1;
   uint64_t next_command_seq_;
   int64_t refusals_ = 0;
@@ -137,7 +142,8 @@ LearnerNode::LearnerNode(const LearnerNodeOptions& o)
       eval_reader_(participant_.MakeReader<wire::EvalResult>()),
       weights_writer_(participant_.MakeWriter<wire::PolicyWeights>()),
       stats_writer_(participant_.MakeWriter<wire::TrainingStats>()),
-      control_writer_(participant_.MakeWriter<wire::ActorControl>()) {
+      control_writer_(participant_.MakeWriter<wire::ActorControl>()),
+      gate_writer_(participant_.MakeWriter<wire::IngestGate>()) {
   // Command numbers grow across learner restarts (an actor runs each number once): microseconds
   // of the wall clock at the start, then one per command.
   next_command_seq_ = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
@@ -228,7 +234,7 @@ void LearnerNode::LogRefusal(const std::string& what) {
 }
 
 void LearnerNode::PollChunks() {
-  while (waiting_.size() < kMaxWaitingEpisodes) {
+  while (waiting_.size() < IngestGateRule::TakeLimit(actors_.size())) {
     auto chunk = chunk_reader_.TakeNext();
     if (!chunk) return;
     EpisodeAssembler::Result r = assembler_.Add(*chunk, NewestVersion());
@@ -273,6 +279,20 @@ void LearnerNode::IngestWaiting() {
     staleness_.push_back(
         std::max<int64_t>(0, learner_.counters().policy_version - e.policy_version));
   }
+}
+
+void LearnerNode::UpdateIngestGate(bool publish_anyway) {
+  const bool changed = gate_.Update(waiting_.size(), actors_.size());
+  if (!changed && !publish_anyway) return;
+  gate_closings_ += changed && !gate_.open();
+  wire::IngestGate g;
+  g.open(gate_.open());
+  g.waiting_episodes(static_cast<uint32_t>(waiting_.size()));
+  g.close_at_episodes(static_cast<uint32_t>(IngestGateRule::CloseAt(actors_.size())));
+  g.open_at_episodes(static_cast<uint32_t>(IngestGateRule::OpenAt(actors_.size())));
+  g.gate_seq(++gate_seq_);
+  // Keep-last 1 and reliable: an actor that missed a change gets the newest state in a repair.
+  gate_writer_.Write(g);
 }
 
 void LearnerNode::RunUpdates(Clock::duration budget) {
@@ -412,10 +432,14 @@ MetricsRow LearnerNode::PeriodMetrics(double period_s) {
         Format("p50 %lld max %lld", static_cast<long long>(staleness_[staleness_.size() / 2]),
                static_cast<long long>(staleness_.back()));
   }
-  m.extra = Format("live actors %zu | staleness %s | refused %lld | bench episodes %lld",
-                   actors_.size(), staleness.c_str(), static_cast<long long>(refusals_),
-                   static_cast<long long>(bench_episodes_));
+  m.extra = Format(
+      "live actors %zu | staleness %s | refused %lld | bench episodes %lld | waiting %zu, "
+      "intake closed %lld times",
+      actors_.size(), staleness.c_str(), static_cast<long long>(refusals_),
+      static_cast<long long>(bench_episodes_), waiting_.size(),
+      static_cast<long long>(gate_closings_));
   staleness_.clear();
+  gate_closings_ = 0;
   return m;
 }
 
@@ -431,11 +455,13 @@ LearnerNodeResult LearnerNode::Run() {
   stop.stop_requested = o_.stop_requested;
   const auto invocation_start = Clock::now();
   auto last_progress = Clock::now(), last_stats = Clock::now();
+  UpdateIngestGate(/*publish_anyway=*/true);  // open: replaces what a previous learner left
   while (true) {
     PollStatuses();
     PollChunks();
     PollBenchChunks();
     IngestWaiting();
+    UpdateIngestGate();
     RunUpdates(std::chrono::milliseconds(20));
     PublishWeightsIfNew();
     MaybeOpenRound();

@@ -3,9 +3,11 @@
 //
 //  - EpisodeChunks from every actor are reassembled and checked by EpisodeAssembler; a refused
 //    chunk or a dropped episode is counted (TrainingStats.chunks_rejected / episodes_dropped)
-//    and logged, never inserted in part. Finished episodes wait for the rate limiter; while a
-//    few are waiting, no more chunks are taken, so DDS holds the actors back (their reliable
-//    writers block) instead of the learner's memory growing.
+//    and logged, never inserted in part. Finished episodes wait for the rate limiter; while
+//    many are waiting, the learner closes gw/rl/IngestGate and the actors start no training
+//    episode until it opens (IngestGateRule), so that the learner keeps taking every chunk
+//    and the CPU the actors would spend goes to training. Actors that ignore the gate are held
+//    back by DDS (their reliable writers block once the learner stops taking).
 //  - Actors are known by their ActorStatus heartbeats; one silent for actor_lost_after_s is
 //    lost: its unfinished episode is discarded and its share of an evaluation round goes to
 //    the others.

@@ -8,6 +8,8 @@
 //      and the learner goes on; ActorControl pauses and resumes an actor and sets its noise;
 //   4. the learner killed with SIGKILL and started with --resume continues from its last
 //      checkpoint with the replay it held then, and the running actors reconnect by themselves.
+// Beside it: an actor of another task is refused and named, and an actor starts no training
+// episode while the learner's intake gate (gw/rl/IngestGate) is closed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -336,6 +338,125 @@ TEST_F(DistributedTraining, AnActorOfAnotherTaskIsRefusedAndNamed) {
   EXPECT_EQ(same->WaitExit(30s), 0) << same->Output();
   EXPECT_EQ(different->WaitExit(30s), 0) << different->Output();
   EXPECT_EQ(learner->WaitExit(60s), 0) << learner->Output();
+}
+
+// The learner's side of the intake gate: a learner whose rate limiter lets in far fewer
+// transitions than two actors make (1,000 sampled per inserted one) closes gw/rl/IngestGate once
+// 16 episodes wait (twice the floor of 8 actors), opens it again at 8, and says so in its log.
+TEST_F(DistributedTraining, ASlowLearnerClosesItsIntakeAndOpensItAgain) {
+  gw::config::LearnerConfig slow;
+  gw::config::LoadConfigFile(dir_ + "/learner.pbtxt", &slow);
+  slow.mutable_rate_limiter()->set_samples_per_insert(1000);
+  std::ofstream(dir_ + "/slow_learner.pbtxt") << gw::config::ConfigToText(slow);
+  auto gates = participant_->MakeReader<wire::IngestGate>();
+  auto learner = std::make_unique<t::ChildProcess>(
+      std::vector<std::string>{
+          t::Executable("gw-learner"), "--config", dir_ + "/slow_learner.pbtxt", "--domain",
+          std::to_string(t::TestDomain()), "--run-dir", run_, "--progress-period-s", "1"},
+      dir_ + "/slow_learner.log");
+  std::vector<std::unique_ptr<t::ChildProcess>> actors;
+  for (int i = 0; i < 2; ++i)
+    actors.push_back(StartActor(i, "slow_learner_actor" + std::to_string(i) + ".log"));
+
+  std::vector<wire::IngestGate> seen;
+  auto closed_then_open = [&] {
+    while (auto g = gates.TakeNext()) seen.push_back(*g);
+    for (size_t i = 0; i < seen.size(); ++i) {
+      if (seen[i].open()) continue;
+      for (size_t j = i + 1; j < seen.size(); ++j)
+        if (seen[j].open()) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(Eventually(90s, closed_then_open)) << seen.size() << " gate samples\n"
+                                                 << learner->Output();
+  for (size_t i = 0; i < seen.size(); ++i) {
+    const wire::IngestGate& g = seen[i];
+    EXPECT_EQ(g.close_at_episodes(), 16u);
+    EXPECT_EQ(g.open_at_episodes(), 8u);
+    if (i > 0) EXPECT_GT(g.gate_seq(), seen[i - 1].gate_seq());
+    // Published on the change: closed at 16 or more waiting, open again at 8 or fewer.
+    if (!g.open()) EXPECT_GE(g.waiting_episodes(), 16u) << "sample " << i;
+    if (g.open()) EXPECT_LE(g.waiting_episodes(), 8u) << "sample " << i;
+  }
+  // Each progress line counts the closings of its own period.
+  auto closings = [&] {
+    const std::string out = learner->Output();
+    const std::regex re("intake closed ([0-9]+) times");
+    int64_t total = 0;
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator();
+         ++it)
+      total += std::stoll((*it)[1].str());
+    return total;
+  };
+  EXPECT_TRUE(Eventually(10s, [&] { return closings() >= 1; })) << learner->Output();
+
+  for (auto& a : actors) a->Signal(SIGTERM);
+  learner->Signal(SIGTERM);
+  for (auto& a : actors) EXPECT_EQ(a->WaitExit(30s), 0) << a->Output();
+  EXPECT_EQ(learner->WaitExit(60s), 0) << learner->Output();
+}
+
+// The learner's intake gate, with this test as the learner: while gw/rl/IngestGate is closed an
+// actor starts no training episode (no chunk arrives), once it opens chunks flow again, and the
+// actor's stop line says how long it waited.
+TEST_F(DistributedTraining, AnActorStartsNoTrainingEpisodeWhileTheIntakeIsClosed) {
+  auto gate = participant_->MakeWriter<wire::IngestGate>();
+  auto chunks = participant_->MakeReader<wire::EpisodeChunk>();
+  uint64_t gate_seq = 0;
+  auto set_gate = [&](bool open) {
+    wire::IngestGate g;
+    g.open(open);
+    g.gate_seq(++gate_seq);
+    ASSERT_TRUE(gate.Write(g));
+  };
+  set_gate(false);  // before the actor exists: transient-local, it gets it on matching
+  auto actor = StartActor(0, "gated_actor.log");
+  ASSERT_TRUE(gate.WaitForMatchedReaders(1, 20s)) << actor->Output();
+  ASSERT_TRUE(chunks.WaitForMatchedWriters(1, 20s)) << actor->Output();
+  auto count_chunks = [&] {
+    int n = 0;
+    while (chunks.TakeNext()) ++n;
+    return n;
+  };
+  // What was under way when the gate closed (the episode being run, chunks DDS still held) is
+  // finished and delivered: take chunks until none has come for a second.
+  auto drain_until_quiet = [&] {
+    auto quiet_since = std::chrono::steady_clock::now();
+    const auto deadline = quiet_since + 20s;
+    while (std::chrono::steady_clock::now() - quiet_since < 1s &&
+           std::chrono::steady_clock::now() < deadline) {
+      if (count_chunks() > 0) quiet_since = std::chrono::steady_clock::now();
+      std::this_thread::sleep_for(20ms);
+    }
+  };
+  drain_until_quiet();
+  std::this_thread::sleep_for(4s);
+  EXPECT_EQ(count_chunks(), 0) << "chunks arrived while the intake was closed\n" << actor->Output();
+
+  set_gate(true);
+  int arrived = 0;
+  EXPECT_TRUE(Eventually(20s,
+                         [&] {
+                           arrived += count_chunks();
+                           return arrived >= 5;
+                         }))
+      << "no chunks after the intake opened\n"
+      << actor->Output();
+
+  set_gate(false);
+  drain_until_quiet();
+  std::this_thread::sleep_for(3s);
+  EXPECT_EQ(count_chunks(), 0) << "chunks arrived after the intake closed again";
+
+  actor->Signal(SIGTERM);
+  EXPECT_EQ(actor->WaitExit(30s), 0) << actor->Output();
+  const std::string out = actor->Output();
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(out, m, std::regex("; ([0-9.]+) s waiting for the learner's intake")))
+      << out;
+  EXPECT_GE(std::stod(m[1].str()), 6.0) << out;  // closed for 9 s or more in all
 }
 
 }  // namespace

@@ -69,6 +69,7 @@ int RunEcho(gw::dds::Participant& p, std::chrono::steady_clock::time_point deadl
   lanes.push_back(std::make_unique<TypedEcho<ActorControl>>(p));
   lanes.push_back(std::make_unique<TypedEcho<EvalResult>>(p));
   lanes.push_back(std::make_unique<TypedEcho<TrainingStats>>(p));
+  lanes.push_back(std::make_unique<TypedEcho<IngestGate>>(p));
   lanes.push_back(std::make_unique<TypedEcho<FluoroFrame>>(p));
   lanes.push_back(std::make_unique<TypedEcho<TrackingPoints>>(p));
   lanes.push_back(std::make_unique<TypedEcho<ManipulatorCommand>>(p));

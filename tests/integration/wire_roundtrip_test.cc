@@ -70,6 +70,7 @@ TEST_F(WireRoundTrip, ActorStatus) { ExpectRoundTrip(t::MakeActorStatus(3, 7)); 
 TEST_F(WireRoundTrip, ActorControl) { ExpectRoundTrip(t::MakeActorControl(4)); }
 TEST_F(WireRoundTrip, EvalResult) { ExpectRoundTrip(t::MakeEvalResult(5)); }
 TEST_F(WireRoundTrip, TrainingStats) { ExpectRoundTrip(t::MakeTrainingStats(6)); }
+TEST_F(WireRoundTrip, IngestGate) { ExpectRoundTrip(t::MakeIngestGate(11)); }
 TEST_F(WireRoundTrip, FluoroFrame) { ExpectRoundTrip(t::MakeFluoroFrame(7)); }
 TEST_F(WireRoundTrip, TrackingPoints) { ExpectRoundTrip(t::MakeTrackingPoints(8)); }
 TEST_F(WireRoundTrip, ManipulatorCommand) { ExpectRoundTrip(t::MakeManipulatorCommand(9)); }

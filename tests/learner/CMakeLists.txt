@@ -13,3 +13,4 @@ gwnav_test(evaluation_schedule_test unit SOURCES evaluation_schedule_test.cc LIB
 gwnav_test(run_milestones_test unit SOURCES run_milestones_test.cc LIBS training_run)
 gwnav_test(ddpg_test unit SOURCES ddpg_test.cc LIBS learning)
 gwnav_test(normalizer_test unit SOURCES normalizer_test.cc LIBS learning)
+gwnav_test(ingest_gate_rule_test unit SOURCES ingest_gate_rule_test.cc LIBS learner_node)

@@ -152,6 +152,17 @@ gw::rl::v2::TrainingStats MakeTrainingStats(uint64_t seed) {
   return t;
 }
 
+gw::rl::v2::IngestGate MakeIngestGate(uint64_t seed) {
+  Sequence s(seed);
+  gw::rl::v2::IngestGate g;
+  g.open(s.Next() % 2 == 0);
+  g.waiting_episodes(s.U32() % 64);
+  g.close_at_episodes(30);
+  g.open_at_episodes(15);
+  g.gate_seq(s.Next() % 100000);
+  return g;
+}
+
 gw::tb::v2::FluoroFrame MakeFluoroFrame(uint64_t seed, uint16_t width, uint16_t height) {
   Sequence s(seed);
   gw::tb::v2::FluoroFrame f;

@@ -17,6 +17,7 @@ gw::rl::v2::ActorStatus MakeActorStatus(uint64_t seed, uint32_t actor_id);
 gw::rl::v2::ActorControl MakeActorControl(uint64_t seed);
 gw::rl::v2::EvalResult MakeEvalResult(uint64_t seed);
 gw::rl::v2::TrainingStats MakeTrainingStats(uint64_t seed);
+gw::rl::v2::IngestGate MakeIngestGate(uint64_t seed);
 gw::tb::v2::FluoroFrame MakeFluoroFrame(uint64_t seed, uint16_t width = 64, uint16_t height = 48);
 gw::tb::v2::TrackingPoints MakeTrackingPoints(uint64_t seed);
 gw::tb::v2::ManipulatorCommand MakeManipulatorCommand(uint64_t seed);
