@@ -36,9 +36,9 @@ int Run(const gw::deploy::CommandLine& cli) {
   o.simulation_nice = static_cast<int>(cli.GetInt("sim-nice", 0, 19));
   o.stop_requested = [] { return gw::deploy::ShutdownSignal::Requested(); };
   const gw::sim::VesselTree vessel = gw::sim::LoadVessel(o.config.task().vessel());
-  const uint64_t seed = (o.config.seed() != 0 ? o.config.seed() : 7777) * 1000003ull + o.actor_id;
   gw::actor::RunActorNode(
-      o, gw::actor::MakeSimNavigationTask(o.config.task(), o.config.sim(), vessel, seed));
+      o, gw::actor::MakeSimNavigationTask(o.config.task(), o.config.sim(), vessel,
+                                          gw::actor::ActorTaskSeed(o.config.seed(), o.actor_id)));
   return 0;
 }
 

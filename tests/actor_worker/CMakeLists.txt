@@ -16,3 +16,4 @@ gwnav_test(tracking_delay_test unit SOURCES tracking_delay_test.cc LIBS actor_ta
 gwnav_test(episode_runner_test unit SOURCES episode_runner_test.cc
            LIBS actor_task gwnav_learning_test_support)
 gwnav_test(evaluation_report_test unit SOURCES evaluation_report_test.cc LIBS actor_worker learner)
+gwnav_test(actor_seeds_test unit SOURCES actor_seeds_test.cc LIBS actor_node)
