@@ -17,8 +17,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <regex>
 #include <thread>
+#include <vector>
 
 #include "idl/config/actor_worker.pb.h"
 #include "idl/config/config_loader.h"
@@ -48,15 +50,21 @@ bool Eventually(std::chrono::milliseconds timeout, Pred pred) {
   return pred();
 }
 
-// The last number captured by `pattern` (one group) in `text`; -1 if none.
-int64_t LastMatch(const std::string& text, const std::string& pattern) {
+// Every number captured by `pattern` (one group) in `text`, in order.
+std::vector<int64_t> AllMatches(const std::string& text, const std::string& pattern) {
   const std::regex re(pattern);
-  int64_t last = -1;
+  std::vector<int64_t> numbers;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
        ++it) {
-    last = std::stoll((*it)[1].str());
+    numbers.push_back(std::stoll((*it)[1].str()));
   }
-  return last;
+  return numbers;
+}
+
+// The last number captured by `pattern` (one group) in `text`; -1 if none.
+int64_t LastMatch(const std::string& text, const std::string& pattern) {
+  const std::vector<int64_t> numbers = AllMatches(text, pattern);
+  return numbers.empty() ? -1 : numbers.back();
 }
 
 class DistributedTraining : public ::testing::Test {
@@ -381,13 +389,8 @@ TEST_F(DistributedTraining, ASlowLearnerClosesItsIntakeAndOpensItAgain) {
   }
   // Each progress line counts the closings of its own period.
   auto closings = [&] {
-    const std::string out = learner->Output();
-    const std::regex re("intake closed ([0-9]+) times");
-    int64_t total = 0;
-    for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator();
-         ++it)
-      total += std::stoll((*it)[1].str());
-    return total;
+    const std::vector<int64_t> n = AllMatches(learner->Output(), "intake closed ([0-9]+) times");
+    return std::accumulate(n.begin(), n.end(), int64_t{0});
   };
   EXPECT_TRUE(Eventually(10s, [&] { return closings() >= 1; })) << learner->Output();
 
