@@ -6,7 +6,7 @@
 # Usage:
 #   deploy/cluster.sh up     [--actors N | --hosts FILE [--remote-shell CMD]] [--config F]
 #                            [--actor-config F] [--run-dir D] [--domain ID] [--max-wall-s S]
-#                            [--stop-at-success R] [--security PKI_DIR]
+#                            [--stop-at-success R] [--security PKI_DIR] [--sim-nice N]
 #   deploy/cluster.sh down   --run-dir D
 #   deploy/cluster.sh status --run-dir D
 #   deploy/cluster.sh logs   --run-dir D [--follow]
@@ -26,6 +26,7 @@
 # hosts (deploy/lib/hosts.sh describes the file), all on the multihost transport profile; the
 # remote ones through --remote-shell (default $GWNAV_REMOTE_SHELL, else ssh in batch mode),
 # their logs in D/logs/ like the local ones. Every host is checked before anything starts.
+# --sim-nice N (0-19, default 19) is the nice value of every actor's simulation thread (below).
 # Exit codes: 0 stopped cleanly, 1 a process could not be started or stopped, 2 usage.
 set -euo pipefail
 
@@ -52,6 +53,7 @@ hosts_file=""
 actors_given=0
 remote_shell_text=${GWNAV_REMOTE_SHELL:-ssh -o BatchMode=yes -o ConnectTimeout=5 -o ServerAliveInterval=5 -o ServerAliveCountMax=3}
 follow=0
+sim_nice=19
 # The value of flag $1, which must follow it ($2 is "" when it is missing).
 value_of() {
   [[ $# -ge 2 && -n "$2" && "$2" != --* ]] || die_usage "$1 expects a value"
@@ -59,7 +61,7 @@ value_of() {
 }
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --actors|--config|--actor-config|--run-dir|--domain|--max-wall-s|--stop-at-success|--security|--hosts|--remote-shell)
+    --actors|--config|--actor-config|--run-dir|--domain|--max-wall-s|--stop-at-success|--security|--hosts|--remote-shell|--sim-nice)
       value=$(value_of "$@") || exit 2
       case "$1" in
         --actors) actors=$value; actors_given=1 ;;
@@ -72,6 +74,7 @@ while [[ $# -gt 0 ]]; do
         --max-wall-s) max_wall_s=$value ;;
         --stop-at-success) stop_at_success=$value ;;
         --security) security=$value ;;
+        --sim-nice) sim_nice=$value ;;
       esac
       shift 2 ;;
     --follow) follow=1; shift ;;
@@ -83,6 +86,8 @@ done
 [[ "$actors" =~ ^[0-9]+$ && "$actors" -ge 1 && "$actors" -le 200 ]] ||
   die_usage "--actors expects an integer in 1..200, got '$actors'"
 [[ -z "$hosts_file" || "$command" == up ]] || die_usage "--hosts belongs to up"
+[[ "$sim_nice" =~ ^[0-9]+$ && "$sim_nice" -le 19 ]] ||
+  die_usage "--sim-nice expects an integer in 0..19, got '$sim_nice'"
 [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]] ||
   die_usage "--domain expects an integer in 0..232, got '$domain'"
 
@@ -244,13 +249,17 @@ start_learner() {
   log "learner started (pid ${pid[learner]}, ${mode[0]} $run_dir)"
 }
 start_actor() {
-  # Simulation threads run at nice 10: the learner is the one process every actor waits for
-  # (its rate limiter paces them), so it must not get only 1/(N+1) of the CPU behind its own
-  # actors; the actors' DDS and heartbeat threads stay at 0 (weights arrive promptly).
+  # Simulation threads run at nice --sim-nice (19): the learner is the one process every actor
+  # waits for (its rate limiter paces them), so it must not share a core with its own actors.
+  # CFS balances weight, not threads: at nice 10 (weight 110 against the learner's 1024) 15
+  # actors weigh 1650, so about 3 of them shared the learner's core and its training thread got
+  # 75-76 % of it; at 19 (weight 15) they weigh 225, and it got 85-86 % and made 13 % more
+  # updates (tests/bench/cluster_bench.sh, README "Benchmarks").
+  # The actors' DDS and heartbeat threads stay at 0 (weights arrive promptly).
   local i=$1 h=${actor_host[$1]}
   if (( h > 0 )); then start_remote_actor "$i" "$h"; return; fi
-  "$bin_dir/gw-actor" --config "$actor_config" "${dds_args[@]}" --actor-id "$i" --sim-nice 10 \
-    >>"$run_dir/logs/actor-$i.log" 2>&1 &
+  "$bin_dir/gw-actor" --config "$actor_config" "${dds_args[@]}" --actor-id "$i" \
+    --sim-nice "$sim_nice" >>"$run_dir/logs/actor-$i.log" 2>&1 &
   pid[actor-$i]=$!
   started_at[actor-$i]=$SECONDS
   record_pid "${pid[actor-$i]}" "$run_dir/cluster/actor-$i.pid"
@@ -262,7 +271,7 @@ start_remote_actor() {
   [[ -p "$fifo" ]] || { rm -f "$fifo"; mkfifo "$fifo"; }
   local command
   command=$(remote_actor_command "${host_bins[$h]}" "$run_dir/actor_config.pbtxt" "$domain-$i" \
-    "${dds_args[@]}" --actor-id "$i" --sim-nice 10)
+    "${dds_args[@]}" --actor-id "$i" --sim-nice "$sim_nice")
   echo "[cluster $(date +%H:%M:%S)] actor $i on ${host_names[$h]} (${host_addresses[$h]})" \
     >> "$run_dir/logs/actor-$i.log"
   "${remote_shell[@]}" "${host_names[$h]}" "$command" < "$fifo" >>"$run_dir/logs/actor-$i.log" 2>&1 &
