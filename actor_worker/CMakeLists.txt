@@ -62,7 +62,7 @@ target_link_libraries(gw-train-local PRIVATE actor_local actor_simulated runtime
 target_compile_options(gw-train-local PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(gw-eval tools/gw_eval_main.cc)
-target_link_libraries(gw-eval PRIVATE actor_simulated runtime)
+target_link_libraries(gw-eval PRIVATE actor_simulated sim_probes runtime)
 target_compile_options(gw-eval PRIVATE ${GWNAV_WARNINGS})
 
 add_executable(gw-actor tools/gw_actor_main.cc)

@@ -17,6 +17,15 @@ namespace {
 
 using gw::learner::EpisodeOutcome;
 
+// "85.0% (17/20)", or "-" for no episodes: one cell of the split tables.
+std::string SuccessCell(int successes, int episodes) {
+  if (episodes == 0) return "-";
+  char text[48];
+  std::snprintf(text, sizeof text, "%5.1f%% (%d/%d)", 100.0 * successes / episodes, successes,
+                episodes);
+  return text;
+}
+
 }  // namespace
 
 double BranchEvaluation::mean_time_to_target_s() const {
@@ -223,13 +232,7 @@ std::string FormatTargetSiteTable(const EvaluationReport& r, const gw::sim::Vess
     ++c.episodes;
     c.success += t.outcome == EpisodeOutcome::kSuccess;
   }
-  auto cell = [](const Count& c) {
-    char text[48];
-    if (c.episodes == 0) return std::string("-");
-    std::snprintf(text, sizeof text, "%5.1f%% (%d/%d)", 100.0 * c.success / c.episodes, c.success,
-                  c.episodes);
-    return std::string(text);
-  };
+  auto cell = [](const Count& c) { return SuccessCell(c.success, c.episodes); };
   std::ostringstream out;
   char line[256];
   std::snprintf(line, sizeof line, "%-28s %20s %20s\n", "target site", "on the main branch",
@@ -241,6 +244,75 @@ std::string FormatTargetSiteTable(const EvaluationReport& r, const gw::sim::Vess
     out << line;
   }
   return out.str();
+}
+
+std::vector<bool> ProbeReachableTargets(const EvaluationReport& r,
+                                        const std::vector<Eigen::Vector3d>& reached_mm,
+                                        double radius_mm) {
+  const double r2 = radius_mm * radius_mm;
+  std::vector<bool> reachable;
+  reachable.reserve(r.trajectories.size());
+  for (const EvaluatedTrajectory& t : r.trajectories) {
+    reachable.push_back(std::any_of(reached_mm.begin(), reached_mm.end(), [&](const auto& p) {
+      return (p - t.target_mm).squaredNorm() < r2;
+    }));
+  }
+  return reachable;
+}
+
+ReachableSplit SplitByProbeReach(const EvaluationReport& r,
+                                 const std::vector<Eigen::Vector3d>& reached_mm, double radius_mm) {
+  const std::vector<bool> reachable = ProbeReachableTargets(r, reached_mm, radius_mm);
+  ReachableSplit split;
+  split.reachable.resize(r.branches.size());
+  split.unreached.resize(r.branches.size());
+  for (size_t e = 0; e < r.trajectories.size(); ++e) {
+    const EvaluatedTrajectory& t = r.trajectories[e];
+    const bool success = t.outcome == EpisodeOutcome::kSuccess;
+    SuccessCount& row = (reachable[e] ? split.reachable : split.unreached)[t.main_branch];
+    SuccessCount& all = reachable[e] ? split.reachable_all : split.unreached_all;
+    for (SuccessCount* c : {&row, &all}) {
+      ++c->episodes;
+      c->successes += success;
+    }
+  }
+  return split;
+}
+
+std::string FormatReachableTable(const EvaluationReport& r, const ReachableSplit& split) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-28s %22s %22s\n", "target", "probe-reachable",
+                "not reached by probe");
+  out << line;
+  for (size_t m = 0; m <= r.branches.size(); ++m) {
+    const bool all = m == r.branches.size();
+    const SuccessCount& in = all ? split.reachable_all : split.reachable[m];
+    const SuccessCount& out_of = all ? split.unreached_all : split.unreached[m];
+    std::snprintf(line, sizeof line, "%-28s %22s %22s\n",
+                  (all ? r.overall.main_branch : r.branches[m].main_branch).c_str(),
+                  SuccessCell(in.successes, in.episodes).c_str(),
+                  SuccessCell(out_of.successes, out_of.episodes).c_str());
+    out << line;
+  }
+  return out.str();
+}
+
+void WriteReachableCsv(const EvaluationReport& r, const ReachableSplit& split,
+                       const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << "main_branch,reachable_episodes,reachable_successes,unreached_episodes,"
+         "unreached_successes,policy_version\n";
+  for (size_t m = 0; m <= r.branches.size(); ++m) {
+    const bool all = m == r.branches.size();
+    const SuccessCount& in = all ? split.reachable_all : split.reachable[m];
+    const SuccessCount& out_of = all ? split.unreached_all : split.unreached[m];
+    out << (all ? r.overall.main_branch : r.branches[m].main_branch) << "," << in.episodes << ","
+        << in.successes << "," << out_of.episodes << "," << out_of.successes << ","
+        << r.policy_version << "\n";
+  }
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
 }
 
 void WriteEpisodesCsv(const EvaluationReport& r, const gw::sim::VesselTree& vessel,

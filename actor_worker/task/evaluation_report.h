@@ -101,6 +101,31 @@ void WriteReportCsv(const EvaluationReport& report, const std::filesystem::path&
 // vein's trunk) or in one of its side branches, which need a second turn of the tip.
 std::string FormatTargetSiteTable(const EvaluationReport& report,
                                   const gw::sim::VesselTree& vessel);
+// Success split by whether a target is probe-reachable: within radius_mm (the task's success
+// radius) of a tip position that the steering probe reached (sim_core/probes/steer_to_branch.h,
+// ProbeReachedTipPoints). The paper drew its targets from the branches "reachable by hand";
+// the default task keeps every navigable branch, and this split says how much of a policy's
+// failure lies on targets no scripted controller with full 3-D knowledge reached either.
+struct SuccessCount {
+  int episodes = 0;
+  int successes = 0;
+};
+struct ReachableSplit {
+  std::vector<SuccessCount> reachable, unreached;  // per main branch (report.branches)
+  SuccessCount reachable_all, unreached_all;
+};
+// Whether each of report.trajectories' targets is probe-reachable (strictly within radius_mm,
+// as GoalReward::Reached counts success).
+std::vector<bool> ProbeReachableTargets(const EvaluationReport& report,
+                                        const std::vector<Eigen::Vector3d>& reached_mm,
+                                        double radius_mm);
+ReachableSplit SplitByProbeReach(const EvaluationReport& report,
+                                 const std::vector<Eigen::Vector3d>& reached_mm, double radius_mm);
+std::string FormatReachableTable(const EvaluationReport& report, const ReachableSplit& split);
+// main_branch, then episodes and successes on probe-reachable and on unreached targets; the
+// last row is "all".
+void WriteReachableCsv(const EvaluationReport& report, const ReachableSplit& split,
+                       const std::filesystem::path& path);
 // One row per episode: main branch, target branch and position, outcome, steps, duration.
 void WriteEpisodesCsv(const EvaluationReport& report, const gw::sim::VesselTree& vessel,
                       const std::filesystem::path& path);

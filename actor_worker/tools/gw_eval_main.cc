@@ -3,10 +3,14 @@
 // the paper's Table 1) and a second one splitting each branch's success by target site (the
 // vein's trunk or a side branch), writes both CSVs (evaluation.csv per branch, episodes.csv per
 // episode) and a picture of the tip trajectories (like its Fig. 5). An episode the simulator
-// cannot finish is listed with its reason (and in unfinished.csv), not in the tables.
+// cannot finish is listed with its reason (and in unfinished.csv), not in the tables. Then,
+// unless --probe-max-steps is 0, the steering probe (sim_core/probes/steer_to_branch.h) runs into
+// every navigable branch and a third table (reachable.csv) splits the success by whether the
+// probe reached within the success radius of the target: the paper's targets were "reachable
+// by hand", ours are every navigable branch.
 //
 //   gw-eval --run-dir DIR [--checkpoint FILE] [--targets-per-branch N] [--out DIR]
-//           [--actor-config FILE] [--seed S]
+//           [--actor-config FILE] [--seed S] [--probe-max-steps N]
 // The policy is the newest checkpoint of the run (or --checkpoint); task and simulator come
 // from the actor config (default: the run dir's actor_config.pbtxt, which deploy/cluster.sh
 // writes, else the built-in one). Exit codes: 0 done, 1 error, 2 usage.
@@ -25,6 +29,7 @@
 #include "idl/config/config_loader.h"
 #include "learner/learning/checkpoint.h"
 #include "sim_core/anatomy/vessel_file.h"
+#include "sim_core/probes/steer_to_branch.h"
 
 namespace {
 
@@ -89,6 +94,25 @@ int Run(const gw::deploy::CommandLine& cli) {
   gw::actor::DrawReportTrajectories(report, vessel, out / "trajectories.png");
   spdlog::info("wrote {}, {} and {}", (out / "evaluation.csv").string(),
                (out / "episodes.csv").string(), (out / "trajectories.png").string());
+
+  const int probe_steps = static_cast<int>(cli.GetInt("probe-max-steps", 0, 100000));
+  if (probe_steps == 0) return 0;
+  spdlog::info("steering probe into every navigable branch, at most {} steps each", probe_steps);
+  std::vector<std::string> failed;
+  const gw::sim::ActionLimits limits{actor.task().max_rotation_speed_rad_s(),
+                                     actor.task().max_translation_speed_mm_s()};
+  const std::vector<gw::sim::Vec3> reached = gw::sim::ProbeReachedTipPoints(
+      actor.sim(), vessel, 1.0 / actor.task().control_frequency_hz(), limits, probe_steps, &failed);
+  for (const std::string& branch : failed) {
+    spdlog::warn("the probe's simulation failed in {}: its targets count as not reached", branch);
+  }
+  const gw::actor::ReachableSplit split =
+      gw::actor::SplitByProbeReach(report, reached, actor.task().success_radius_mm());
+  std::cout << "\nsuccess by whether the steering probe reached within "
+            << actor.task().success_radius_mm() << " mm of the target\n"
+            << gw::actor::FormatReachableTable(report, split);
+  gw::actor::WriteReachableCsv(report, split, out / "reachable.csv");
+  spdlog::info("wrote {}", (out / "reachable.csv").string());
   return 0;
 }
 
@@ -104,6 +128,9 @@ int main(int argc, char** argv) {
   cli.AddFlag("targets-per-branch", "N", "noise-free episodes per main branch", "50");
   cli.AddFlag("seed", "S", "seed of the targets", "2022");
   cli.AddFlag("out", "DIR", "output folder (default RUN_DIR/eval)", "");
+  cli.AddFlag("probe-max-steps", "N",
+              "steering probe's control steps per branch for the probe-reachable split (0: none)",
+              "600");
   cli.AddFlag("log-level", "LEVEL", std::string(gw::deploy::kLogLevels), "info");
   return gw::deploy::RunMain(cli, argc, argv, [&] {
     gw::deploy::InitLogging("gw-eval", -1, cli.Get("log-level"));

@@ -153,4 +153,22 @@ double CentrelineShareWithin(const VesselTree& vessel, int branch,
   return static_cast<double>(within) / samples;
 }
 
+std::vector<Vec3> ProbeReachedTipPoints(const gw::config::SimConfig& config,
+                                        const VesselTree& vessel, double control_period_s,
+                                        const ActionLimits& limits, int max_steps_per_branch,
+                                        std::vector<std::string>* failed_branches) {
+  std::vector<Vec3> reached;
+  for (int b = 0; b < static_cast<int>(vessel.branches().size()); ++b) {
+    if (!vessel.branches()[b].navigable) continue;
+    Simulator sim(config, vessel, control_period_s, limits);
+    try {
+      const SteerToBranchResult r = SteerToBranch(sim, b, max_steps_per_branch);
+      reached.insert(reached.end(), r.tip_path_mm.begin(), r.tip_path_mm.end());
+    } catch (const SimulationError&) {
+      if (failed_branches != nullptr) failed_branches->push_back(vessel.branches()[b].name);
+    }
+  }
+  return reached;
+}
+
 }  // namespace gw::sim

@@ -15,6 +15,7 @@
 // branch.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "sim_core/physics/simulator.h"
@@ -41,5 +42,15 @@ SteerToBranchResult SteerToBranch(Simulator& sim, int branch, int max_steps);
 // radius, the share of that branch's targets (drawn uniformly along it) a policy can reach.
 double CentrelineShareWithin(const VesselTree& vessel, int branch,
                              const std::vector<Vec3>& points_mm, double radius_mm);
+
+// The probe steered into every navigable branch of `vessel`, one fresh simulator each (as
+// `gw-sim reach` runs it): every tip position it reached. A target within the task's success
+// radius of one of them is "probe-reachable" (gw-eval splits its success by that). A branch
+// whose simulation fails adds no points and its name to *failed_branches (when given): the
+// set can only come out smaller, so a split never counts a target reachable by mistake.
+std::vector<Vec3> ProbeReachedTipPoints(const gw::config::SimConfig& config,
+                                        const VesselTree& vessel, double control_period_s,
+                                        const ActionLimits& limits, int max_steps_per_branch,
+                                        std::vector<std::string>* failed_branches = nullptr);
 
 }  // namespace gw::sim

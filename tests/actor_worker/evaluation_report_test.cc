@@ -98,5 +98,74 @@ TEST(EvaluationReport, NothingUnfinishedNothingToSay) {
   EXPECT_EQ(FormatUnfinished(report, vessel), "");
 }
 
+// The probe-reachable split: a target counts as reachable only strictly within the radius of
+// a reached tip position (as success is counted), each episode lands in exactly one column of
+// its own main branch and of "all", and the CSV says the same as the table.
+TEST(EvaluationReport, SplitsSuccessByWhetherTheProbeReachedTheTarget) {
+  const gw::sim::VesselTree vessel(gw::sim::testing::YBifurcation(40));
+  EvaluationReport report = EmptyReport(vessel, 3);
+  ASSERT_EQ(report.branches.size(), 2u);
+  const std::vector<Eigen::Vector3d> reached = {{0, 0, 0}, {100, 0, 0}};
+  const double radius = 15;
+  struct Episode {
+    int main_branch;
+    Eigen::Vector3d target;
+    gw::learner::EpisodeOutcome outcome;
+  };
+  using gw::learner::EpisodeOutcome;
+  const std::vector<Episode> episodes = {
+      {0, {3, 4, 0}, EpisodeOutcome::kSuccess},        // 5 mm from (0, 0, 0): reachable
+      {0, {0, 0, 14.9}, EpisodeOutcome::kTimeout},     // just inside
+      {0, {0, 15, 0}, EpisodeOutcome::kTimeout},       // on the radius: not reachable
+      {1, {100, 0, 10}, EpisodeOutcome::kSuccess},     // near the second point
+      {1, {50, 0, 0}, EpisodeOutcome::kSuccess},       // 50 mm from both
+      {1, {50, 50, 0}, EpisodeOutcome::kWrongBranch},  // far
+  };
+  for (const Episode& e : episodes) {
+    EvaluatedTrajectory t;
+    t.main_branch = e.main_branch;
+    t.target_branch = 0;
+    t.target_mm = e.target;
+    t.outcome = e.outcome;
+    t.duration_s = 1;
+    RecordEpisode(t, 0, &report);
+  }
+  EXPECT_EQ(ProbeReachableTargets(report, reached, radius),
+            (std::vector<bool>{true, true, false, true, false, false}));
+  EXPECT_EQ(ProbeReachableTargets(report, {}, radius), std::vector<bool>(6, false));
+
+  const ReachableSplit split = SplitByProbeReach(report, reached, radius);
+  EXPECT_EQ(split.reachable[0].episodes, 2);
+  EXPECT_EQ(split.reachable[0].successes, 1);
+  EXPECT_EQ(split.unreached[0].episodes, 1);
+  EXPECT_EQ(split.unreached[0].successes, 0);
+  EXPECT_EQ(split.reachable[1].episodes, 1);
+  EXPECT_EQ(split.reachable[1].successes, 1);
+  EXPECT_EQ(split.unreached[1].episodes, 2);
+  EXPECT_EQ(split.unreached[1].successes, 1);
+  EXPECT_EQ(split.reachable_all.episodes, 3);
+  EXPECT_EQ(split.reachable_all.successes, 2);
+  EXPECT_EQ(split.unreached_all.episodes, 3);
+  EXPECT_EQ(split.unreached_all.successes, 1);
+
+  const std::string table = FormatReachableTable(report, split);
+  EXPECT_NE(table.find(" 66.7% (2/3)"), std::string::npos) << table;  // all, reachable
+  EXPECT_NE(table.find(" 33.3% (1/3)"), std::string::npos) << table;  // all, unreached
+
+  const std::string dir = gw::testing::MakeTempDir("evaluation_reachable");
+  WriteReachableCsv(report, split, dir + "/reachable.csv");
+  std::ifstream in(dir + "/reachable.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0],
+            "main_branch,reachable_episodes,reachable_successes,unreached_episodes,"
+            "unreached_successes,policy_version");
+  EXPECT_EQ(lines[1], report.branches[0].main_branch + ",2,1,1,0,3");
+  EXPECT_EQ(lines[2], report.branches[1].main_branch + ",1,1,2,1,3");
+  EXPECT_EQ(lines[3], "all,3,2,3,1,3");
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace gw::actor

@@ -75,6 +75,40 @@ void ExpectEpisodesAgreeWithTable(const fs::path& eval_dir) {
   }
 }
 
+// reachable.csv: one row per vein and "all"; every vein's episodes land in one of its two
+// columns, and "all" is the sum of the veins.
+void ExpectReachableSplitCoversEveryEpisode(const fs::path& eval_dir, int per_branch) {
+  std::ifstream in(eval_dir / "reachable.csv");
+  ASSERT_TRUE(in) << "no reachable.csv in " << eval_dir;
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line,
+            "main_branch,reachable_episodes,reachable_successes,unreached_episodes,"
+            "unreached_successes,policy_version");
+  int veins = 0, sums[4] = {};
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string name, cell;
+    std::getline(row, name, ',');
+    int v[4];
+    for (int& x : v) {
+      std::getline(row, cell, ',');
+      x = std::stoi(cell);
+    }
+    EXPECT_LE(v[1], v[0]) << line;
+    EXPECT_LE(v[3], v[2]) << line;
+    if (name == "all") {
+      EXPECT_EQ(veins, 3);
+      for (int k = 0; k < 4; ++k) EXPECT_EQ(v[k], sums[k]) << line << " column " << k;
+    } else {
+      ++veins;
+      EXPECT_EQ(v[0] + v[2], per_branch) << line;
+      for (int k = 0; k < 4; ++k) sums[k] += v[k];
+    }
+  }
+  EXPECT_EQ(veins, 3);
+}
+
 class TrainLocalCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -148,16 +182,20 @@ TEST_F(TrainLocalCli, InterruptResumeAndEvaluate) {
   EXPECT_GT(Lines(fs::path(run) / "episodes.csv"), episode_rows);
 
   {
+    // A short probe (40 steps per branch) keeps the test quick; the split's arithmetic is
+    // evaluation_report_test's.
     t::ChildProcess p({Bin("gw-eval"), "--run-dir", run, "--actor-config", dir_ + "/actor.pbtxt",
-                       "--targets-per-branch", "2"},
+                       "--targets-per-branch", "2", "--probe-max-steps", "40"},
                       dir_ + "/eval.log");
     ASSERT_EQ(p.WaitExit(240s), 0) << p.Output();
     EXPECT_NE(p.Output().find("vena_hepatica_dextra"), std::string::npos) << p.Output();
+    EXPECT_NE(p.Output().find("probe-reachable"), std::string::npos) << p.Output();
   }
   EXPECT_EQ(Lines(fs::path(run) / "eval" / "evaluation.csv"), 1 + 3 + 1);  // header, 3 veins, all
   EXPECT_EQ(Lines(fs::path(run) / "eval" / "episodes.csv"), 1 + 3 * 2);    // header, 2 per vein
   EXPECT_TRUE(fs::exists(fs::path(run) / "eval" / "trajectories.png"));
   ExpectEpisodesAgreeWithTable(fs::path(run) / "eval");
+  ExpectReachableSplitCoversEveryEpisode(fs::path(run) / "eval", 2);
 }
 
 int Count(const std::string& text, const std::string& needle) {

@@ -91,7 +91,8 @@ grep -q "stop requested: writing a final checkpoint" "$run/logs/learner.log" || 
 new_shm=$(comm -13 <(echo "$shm_before") <(ls /dev/shm | sort))
 [[ -z "$new_shm" ]] || fail "left in /dev/shm: $new_shm"
 grep -q "^  max_episode_steps: 30$" "$run/actor_config.pbtxt" || fail "the run dir does not record the actors' config"
-timeout 120 "$bin/gw-eval" --run-dir "$run" --targets-per-branch 1 > "$tmp/eval.log" 2>&1 ||
+timeout 120 "$bin/gw-eval" --run-dir "$run" --targets-per-branch 1 --probe-max-steps 0 \
+  > "$tmp/eval.log" 2>&1 ||
   { cat "$tmp/eval.log" >&2; fail "gw-eval on the run dir failed"; }
 grep -q "actor config $run/actor_config.pbtxt" "$tmp/eval.log" ||
   { cat "$tmp/eval.log" >&2; fail "gw-eval did not take the run's actor config"; }
