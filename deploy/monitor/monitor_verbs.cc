@@ -189,6 +189,7 @@ int StatusVerb(gw::dds::Participant& participant, const VerbOptions& options, st
   auto commands =
       participant.MakeReader<tb::ManipulatorCommand>(MonitorProfileFor<tb::ManipulatorCommand>());
   auto frames = participant.MakeReader<tb::FluoroFrame>(profile);
+  auto gate = participant.MakeReader<rl::IngestGate>(profile);
   ProcessTable table;
   auto drain = [&](auto& reader) {
     while (auto sample = reader.TakeNext()) table.Observe(*sample, Seconds(Clock::now()));
@@ -199,6 +200,7 @@ int StatusVerb(gw::dds::Participant& participant, const VerbOptions& options, st
     const bool last = deadline.Passed();
     drain(actors), drain(stats), drain(manipulator), drain(tracking), drain(commands),
         drain(frames);
+    while (auto sample = gate.TakeNext()) table.Observe(*sample);
     if (last || (!options.once && Clock::now() >= next_print)) {
       if (options.clear_screen) out << "\033[H\033[2J";
       PrintProcessTable(table.Rows(participant.DiscoveredParticipants(), Seconds(Clock::now())),

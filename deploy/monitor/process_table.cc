@@ -71,6 +71,14 @@ void ProcessTable::Observe(const tb::FluoroFrame& /*frame*/, double now_s) {
   Beat(std::move(row), now_s);
 }
 
+void ProcessTable::Observe(const rl::IngestGate& gate) {
+  // The newest taken is the newest written: one writer's samples arrive in order (best effort
+  // may lose one, never reorder), and a restarted learner's gate_seq starts again.
+  gate_seen_ = true;
+  gate_open_ = gate.open();
+  gate_waiting_episodes_ = gate.waiting_episodes();
+}
+
 namespace {
 
 bool Numeric(const std::string& text) {
@@ -104,6 +112,9 @@ std::vector<ProcessRow> ProcessTable::Rows(
     const auto it = rows.find(key);
     ProcessRow row = beat.row;
     row.heartbeat_age_s = now_s - beat.seen_s;
+    if (row.role == "learner" && gate_seen_ && !gate_open_) {
+      row.state = "INTAKE CLOSED (" + std::to_string(gate_waiting_episodes_) + " waiting)";
+    }
     if (it == rows.end()) {
       row.state = "GONE (was " + row.state + ")";
     } else {

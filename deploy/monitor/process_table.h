@@ -9,6 +9,10 @@
 //   testbench      ManipulatorCommand        the last command's mode (source "policy")
 //   twin           FluoroFrame               "imaging"
 //
+// While the newest IngestGate sample says the learner's intake is closed, the learner's state is
+// "INTAKE CLOSED (N waiting)" instead of "TRAINING". The gate is published on change only and a
+// monitor's reader is best effort and volatile (it never holds a writer back), so a monitor
+// knows the gate from its first change after the monitor started; before that it shows TRAINING.
 // A process seen in samples but no longer in discovery stays in the table as GONE, its
 // heartbeat age growing, so a crashed actor is visible rather than silently missing. A process
 // in discovery without samples yet (a monitor, a process that has not written) shows "alive".
@@ -44,6 +48,8 @@ class ProcessTable {
   void Observe(const gw::tb::v2::TrackingPoints& points, double now_s);
   void Observe(const gw::tb::v2::ManipulatorCommand& command, double now_s);
   void Observe(const gw::tb::v2::FluoroFrame& frame, double now_s);
+  // Not a heartbeat: only the learner row's state (above), from the newest sample taken.
+  void Observe(const gw::rl::v2::IngestGate& gate);
 
   // Discovered processes and those seen in samples, sorted by role, then id (numerically where
   // both are numbers).
@@ -57,6 +63,8 @@ class ProcessTable {
   };
   void Beat(ProcessRow row, double now_s);
   std::map<std::pair<std::string, std::string>, Heartbeat> beats_;  // (role, id)
+  bool gate_seen_ = false, gate_open_ = true;
+  uint32_t gate_waiting_episodes_ = 0;
 };
 
 // A fixed-width table with a header line.

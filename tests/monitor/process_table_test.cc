@@ -75,6 +75,43 @@ TEST(ProcessTable, AProcessThatLeftDiscoveryStaysAsGone) {
   EXPECT_NE(text.str().find("15.0 s"), std::string::npos) << text.str();
 }
 
+// The learner's row says when its intake is closed, from the newest gate sample, and goes back
+// to TRAINING when the gate opens; the gate alone makes no row and no heartbeat.
+TEST(ProcessTable, TheLearnersRowShowsAClosedIntake) {
+  m::ProcessTable table;
+  rl::IngestGate gate;
+  gate.open(false);
+  gate.waiting_episodes(31);
+  gate.gate_seq(4);
+  table.Observe(gate);
+  EXPECT_TRUE(table.Rows({}, 1.0).empty());
+
+  rl::TrainingStats stats;
+  table.Observe(stats, 10.0);
+  auto rows = table.Rows({Peer("learner", 7)}, 11.0);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].state, "INTAKE CLOSED (31 waiting)");
+  EXPECT_DOUBLE_EQ(rows[0].heartbeat_age_s, 1.0);  // TrainingStats' age, not the gate's
+  std::ostringstream text;
+  m::PrintProcessTable(rows, text);
+  EXPECT_NE(text.str().find("INTAKE CLOSED (31 waiting)"), std::string::npos) << text.str();
+
+  gate.open(true);
+  gate.waiting_episodes(12);
+  gate.gate_seq(5);
+  table.Observe(gate);
+  rows = table.Rows({Peer("learner", 7)}, 12.0);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].state, "TRAINING");
+
+  // A learner restarted: its gate_seq starts again, and its first sample still counts.
+  gate.open(false);
+  gate.waiting_episodes(30);
+  gate.gate_seq(1);
+  table.Observe(gate);
+  EXPECT_EQ(table.Rows({Peer("learner", 7)}, 13.0)[0].state, "INTAKE CLOSED (30 waiting)");
+}
+
 TEST(ProcessTable, TestbenchRolesComeFromTheirTopics) {
   m::ProcessTable table;
   tb::ManipulatorState state;
