@@ -1,9 +1,12 @@
 // The steering probe (sim_core/probes/steer_to_branch.h): it must reach the end of branches a wire
 // can reach, here both children of a Y and the liver's three hepatic veins, and must not report a
-// branch the wire cannot enter as reached.
+// branch the wire cannot enter as reached; probing every navigable branch gives the union of
+// their tip paths.
 #include "sim_core/probes/steer_to_branch.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "sim_core/anatomy/porcine_liver.h"
 #include "tests/sim_core/sim_fixtures.h"
@@ -64,6 +67,30 @@ TEST(SteerToBranch, DoesNotReachABranchNarrowerThanTheWire) {
   EXPECT_FALSE(r.reached_end);
   EXPECT_LT(r.deepest_mm, 5.0);
   EXPECT_EQ(r.steps, kMaxSteps);
+}
+
+// Every navigable branch probed from a fresh simulator: the union of the probe's tip paths,
+// which reaches the end of both children of a Y (gw-eval's probe-reachable split uses it).
+TEST(ProbeReachedTipPoints, IsEveryNavigableBranchsTipPath) {
+  const VesselTree y(testing::YBifurcation());
+  std::vector<std::string> failed;
+  const std::vector<Vec3> points =
+      ProbeReachedTipPoints(testing::DefaultSimConfig(), y, 1.0 / 7.5, {}, kMaxSteps, &failed);
+  EXPECT_TRUE(failed.empty());
+  size_t expected = 0;
+  for (int b = 0; b < static_cast<int>(y.branches().size()); ++b) {
+    if (!y.branches()[b].navigable) continue;
+    Simulator sim(testing::DefaultSimConfig(), y, 1.0 / 7.5);
+    expected += SteerToBranch(sim, b, kMaxSteps).tip_path_mm.size();
+  }
+  EXPECT_EQ(points.size(), expected);
+  for (const char* child : {"left", "right"}) {
+    const int b = y.BranchIndex(child);
+    const Vec3 end = y.PointAlong(b, y.BranchLength(b));
+    double nearest = 1e9;
+    for (const Vec3& p : points) nearest = std::min(nearest, (p - end).norm());
+    EXPECT_LT(nearest, 5.0) << child;
+  }
 }
 
 TEST(CentrelineShareWithin, IsTheCoveredArcLengthOfAStraightBranch) {
