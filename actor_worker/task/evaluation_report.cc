@@ -279,6 +279,22 @@ ReachableSplit SplitByProbeReach(const EvaluationReport& r,
   return split;
 }
 
+namespace {
+
+// Row m of the split: main branch m, or "all" for m == report.branches.size().
+struct ReachableRow {
+  const std::string& name;
+  const SuccessCount &reachable, &unreached;
+};
+ReachableRow RowOf(const EvaluationReport& r, const ReachableSplit& split, size_t m) {
+  if (m == r.branches.size()) {
+    return {r.overall.main_branch, split.reachable_all, split.unreached_all};
+  }
+  return {r.branches[m].main_branch, split.reachable[m], split.unreached[m]};
+}
+
+}  // namespace
+
 std::string FormatReachableTable(const EvaluationReport& r, const ReachableSplit& split) {
   std::ostringstream out;
   char line[256];
@@ -286,13 +302,10 @@ std::string FormatReachableTable(const EvaluationReport& r, const ReachableSplit
                 "not reached by probe");
   out << line;
   for (size_t m = 0; m <= r.branches.size(); ++m) {
-    const bool all = m == r.branches.size();
-    const SuccessCount& in = all ? split.reachable_all : split.reachable[m];
-    const SuccessCount& out_of = all ? split.unreached_all : split.unreached[m];
-    std::snprintf(line, sizeof line, "%-28s %22s %22s\n",
-                  (all ? r.overall.main_branch : r.branches[m].main_branch).c_str(),
-                  SuccessCell(in.successes, in.episodes).c_str(),
-                  SuccessCell(out_of.successes, out_of.episodes).c_str());
+    const ReachableRow row = RowOf(r, split, m);
+    std::snprintf(line, sizeof line, "%-28s %22s %22s\n", row.name.c_str(),
+                  SuccessCell(row.reachable.successes, row.reachable.episodes).c_str(),
+                  SuccessCell(row.unreached.successes, row.unreached.episodes).c_str());
     out << line;
   }
   return out.str();
@@ -305,12 +318,10 @@ void WriteReachableCsv(const EvaluationReport& r, const ReachableSplit& split,
   out << "main_branch,reachable_episodes,reachable_successes,unreached_episodes,"
          "unreached_successes,policy_version\n";
   for (size_t m = 0; m <= r.branches.size(); ++m) {
-    const bool all = m == r.branches.size();
-    const SuccessCount& in = all ? split.reachable_all : split.reachable[m];
-    const SuccessCount& out_of = all ? split.unreached_all : split.unreached[m];
-    out << (all ? r.overall.main_branch : r.branches[m].main_branch) << "," << in.episodes << ","
-        << in.successes << "," << out_of.episodes << "," << out_of.successes << ","
-        << r.policy_version << "\n";
+    const ReachableRow row = RowOf(r, split, m);
+    out << row.name << "," << row.reachable.episodes << "," << row.reachable.successes << ","
+        << row.unreached.episodes << "," << row.unreached.successes << "," << r.policy_version
+        << "\n";
   }
   if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
 }

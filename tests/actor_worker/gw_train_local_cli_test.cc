@@ -80,29 +80,24 @@ void ExpectEpisodesAgreeWithTable(const fs::path& eval_dir) {
 void ExpectReachableSplitCoversEveryEpisode(const fs::path& eval_dir, int per_branch) {
   std::ifstream in(eval_dir / "reachable.csv");
   ASSERT_TRUE(in) << "no reachable.csv in " << eval_dir;
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line,
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header,
             "main_branch,reachable_episodes,reachable_successes,unreached_episodes,"
             "unreached_successes,policy_version");
   int veins = 0, sums[4] = {};
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::string name, cell;
-    std::getline(row, name, ',');
+  for (const auto& row : CsvRows(eval_dir / "reachable.csv")) {
+    ASSERT_EQ(row.size(), 6u);
     int v[4];
-    for (int& x : v) {
-      std::getline(row, cell, ',');
-      x = std::stoi(cell);
-    }
-    EXPECT_LE(v[1], v[0]) << line;
-    EXPECT_LE(v[3], v[2]) << line;
-    if (name == "all") {
+    for (int k = 0; k < 4; ++k) v[k] = std::stoi(row[1 + k]);
+    EXPECT_LE(v[1], v[0]) << row[0];
+    EXPECT_LE(v[3], v[2]) << row[0];
+    if (row[0] == "all") {
       EXPECT_EQ(veins, 3);
-      for (int k = 0; k < 4; ++k) EXPECT_EQ(v[k], sums[k]) << line << " column " << k;
+      for (int k = 0; k < 4; ++k) EXPECT_EQ(v[k], sums[k]) << "all, column " << k;
     } else {
       ++veins;
-      EXPECT_EQ(v[0] + v[2], per_branch) << line;
+      EXPECT_EQ(v[0] + v[2], per_branch) << row[0];
       for (int k = 0; k < 4; ++k) sums[k] += v[k];
     }
   }

@@ -219,9 +219,9 @@ class PyTorchDdpg:
 
 
 def measure_pytorch(torch, dims, seconds):
-    figures = {}
+    figures, models = {}, {}
     for foreach in (False, True):
-        ddpg = PyTorchDdpg(torch, dims, foreach)
+        ddpg = models[foreach] = PyTorchDdpg(torch, dims, foreach)
         for _ in range(20):
             ddpg.update()
         n, t0 = 0, time.perf_counter()
@@ -231,7 +231,7 @@ def measure_pytorch(torch, dims, seconds):
             n += 10
         figures[foreach] = n / (time.perf_counter() - t0)
     foreach = figures[True] > figures[False]
-    ddpg = PyTorchDdpg(torch, dims, foreach)
+    ddpg = models[foreach]  # inference and the forward pass do not use the optimiser
 
     observation, goal_input = torch.rand(ddpg.o) * 2 - 1, torch.rand(ddpg.g) * 2 - 1
     sink = 0.0
