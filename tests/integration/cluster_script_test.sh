@@ -4,8 +4,8 @@
 # after 1 s both times (its back-off reset once it ran stably); `down` stops everything with a
 # final checkpoint and leaves no process and no /dev/shm file behind, and never signals a
 # process a stale pid file names; gw-eval on the run dir uses the actor config the run
-# recorded; a flag without its value is a usage error. Bounded: every wait has a deadline, and
-# an exit trap kills whatever it started.
+# recorded; a flag without its value, or --sim-nice out of range, is a usage error. Bounded:
+# every wait has a deadline, and an exit trap kills whatever it started.
 set -euo pipefail
 
 repo=${GWNAV_SOURCE_DIR:?GWNAV_SOURCE_DIR not set}
@@ -37,6 +37,12 @@ rc=0; "$repo/deploy/cluster.sh" up --actors > "$tmp/usage.txt" 2>&1 || rc=$?
 grep -q -- "--actors expects a value" "$tmp/usage.txt" || { cat "$tmp/usage.txt"; fail "no message for a missing value"; }
 
 shm_before=$(ls /dev/shm | sort)
+
+# --sim-nice outside 0..19: exit 2 naming it.
+rc=0; "$repo/deploy/cluster.sh" up --sim-nice 20 --run-dir "$run" > "$tmp/usage.txt" 2>&1 || rc=$?
+[[ $rc == 2 ]] || fail "--sim-nice 20 exited $rc, expected 2"
+grep -q -- "--sim-nice expects an integer in 0..19, got '20'" "$tmp/usage.txt" ||
+  { cat "$tmp/usage.txt"; fail "no message for --sim-nice 20"; }
 
 GWNAV_CLUSTER_STABLE_S=3 "$repo/deploy/cluster.sh" up --actors 2 --config "$tmp/learner.pbtxt" \
   --actor-config "$tmp/actor.pbtxt" --run-dir "$run" --domain "$domain" > "$tmp/up.log" 2>&1 &

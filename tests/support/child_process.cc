@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -34,6 +35,45 @@ std::string NewTag() {
   return std::to_string(::getpid()) + "." + std::to_string(serial++);
 }
 
+// /proc/PID/stat's fields after the command's closing parenthesis: state first, flags seventh.
+std::vector<std::string> StatFieldsAfterCommand(const std::string& proc_dir) {
+  const std::string stat = ReadFile(proc_dir + "/stat");
+  const size_t close = stat.rfind(')');
+  std::vector<std::string> fields;
+  if (close == std::string::npos) return fields;
+  std::istringstream rest(stat.substr(close + 1));
+  for (std::string field; rest >> field;) fields.push_back(field);
+  return fields;
+}
+
+// Whether the process can ever have an environment: not a kernel thread (PF_KTHREAD) and not
+// a zombie (the kernel freed its memory).
+bool CanHaveEnvironment(const std::string& proc_dir) {
+  constexpr unsigned long kKernelThreadFlag = 0x00200000;  // PF_KTHREAD, include/linux/sched.h
+  const std::vector<std::string> fields = StatFieldsAfterCommand(proc_dir);
+  if (fields.size() < 7 || fields[0] == "Z" || fields[0] == "X") return false;
+  return (std::stoul(fields[6]) & kKernelThreadFlag) == 0;
+}
+
+// A process's environment (NUL-terminated entries); nullopt if it cannot be read (another
+// user's process, or one that ended). A process in the middle of execve reads as empty: the
+// kernel has installed its new memory but not yet recorded where the copied environment lies.
+// A script's background child is often there when it is killed (bash forks, the child execs
+// setsid, setsid execs sleep), and a scan that took that empty read for "untagged" left the
+// child running (child_process_test, under .ci/run's load); so an empty read of a process that
+// can have an environment is repeated until the exec is through (bounded: 200 ms).
+std::optional<std::string> ReadEnvironment(const std::string& proc_dir) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::ifstream file(proc_dir + "/environ", std::ios::binary);
+    if (!file) return std::nullopt;
+    std::ostringstream text;
+    text << file.rdbuf();
+    if (!text.str().empty() || !CanHaveEnvironment(proc_dir)) return text.str();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return std::string();
+}
+
 // Pids of the processes whose environment holds kTagVariable=tag.
 std::vector<pid_t> TaggedProcesses(const std::string& tag) {
   const std::string entry = std::string(kTagVariable) + "=" + tag;
@@ -42,7 +82,9 @@ std::vector<pid_t> TaggedProcesses(const std::string& tag) {
   for (const auto& dir : std::filesystem::directory_iterator("/proc", error)) {
     const std::string name = dir.path().filename().string();
     if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const std::string environment = ReadFile(dir.path().string() + "/environ");
+    const std::optional<std::string> read = ReadEnvironment(dir.path().string());
+    if (!read) continue;
+    const std::string& environment = *read;
     // Entries are NUL-terminated: match a whole one.
     for (size_t at = 0; at < environment.size();) {
       const size_t end = environment.find('\0', at);
@@ -58,16 +100,15 @@ std::vector<pid_t> TaggedProcesses(const std::string& tag) {
   return pids;
 }
 
-// SIGKILLs every process with the tag until none is left (bounded: a process forked between
-// two scans is found by the next one), and reaps those that are this process's children.
 // Whether `pid` still runs: it exists and is not a zombie.
 bool StillRunning(pid_t pid) {
   if (::kill(pid, 0) != 0) return false;
-  const std::string stat = ReadFile("/proc/" + std::to_string(pid) + "/stat");
-  const size_t close = stat.rfind(')');
-  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+  const std::vector<std::string> fields = StatFieldsAfterCommand("/proc/" + std::to_string(pid));
+  return !fields.empty() && fields[0] != "Z";
 }
 
+// SIGKILLs every process with the tag until none is left (bounded: a process forked between
+// two scans is found by the next one), and reaps those that are this process's children.
 void KillTagged(const std::string& tag) {
   std::vector<pid_t> killed;
   for (int round = 0; round < 200; ++round) {
