@@ -1,6 +1,6 @@
 # sim_core: the guidewire simulator, in layers (docs/architecture.md, docs/layers.md):
 #   sim_anatomy  vessel trees: the tree, its JSON file, the built-in models (porcine livers, an aortic route)
-#   sim_control  the action commanded at the wire's base, its limits, action CSV files
+#   sim_control  the action commanded at the wire's base, its limits, the drive's ramp, action CSV files
 #   sim_imaging  the C-arm projection, synthetic fluoroscopy, scene pictures, tracking points
 #   sim_physics  the rod: wire model, energies, Newton step, linear solvers, the Simulator
 #   sim_probes   scripted manoeuvres over the simulator (turn-then-push, steer-to-branch)
@@ -22,7 +22,7 @@ target_include_directories(sim_anatomy PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(sim_anatomy PUBLIC Eigen3::Eigen)
 target_compile_options(sim_anatomy PRIVATE ${GWNAV_WARNINGS})
 
-add_library(sim_control STATIC control/action_csv.cc)
+add_library(sim_control STATIC control/action_csv.cc control/drive_ramp.cc)
 target_include_directories(sim_control PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(sim_control PRIVATE ${GWNAV_WARNINGS})
 

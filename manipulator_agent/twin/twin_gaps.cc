@@ -33,6 +33,9 @@ gw::config::SimConfig PhantomSimConfig(const gw::config::SimConfig& model,
                                         gaps.stiffness_scale());
   sim.mutable_contact()->set_friction_coefficient(sim.contact().friction_coefficient() *
                                                   gaps.friction_scale());
+  // The twin's device is the drive: its carriage ramps, and the simulator follows the carriage.
+  // A drive ramp of the training simulator on top would ramp the motion twice.
+  sim.clear_drive();
   return sim;
 }
 

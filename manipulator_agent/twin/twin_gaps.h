@@ -20,7 +20,8 @@ void CheckTwinConfig(const gw::config::TwinConfig& config, gw::config::ConfigChe
 // The phantom: the model's spec with the geometry gap drawn (the model itself when all sd are 0).
 gw::sim::VesselSpec PhantomSpec(const gw::sim::VesselSpec& model,
                                 const gw::config::TwinGapsConfig& gaps);
-// The simulator config of the real wire and wall: stiffness and friction scaled.
+// The simulator config of the real wire and wall: stiffness and friction scaled, and no drive
+// ramp (the twin's carriage is the drive).
 gw::config::SimConfig PhantomSimConfig(const gw::config::SimConfig& model,
                                        const gw::config::TwinGapsConfig& gaps);
 // The C-arm as it really images the phantom, from the registered one: shifted across the

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sim_core/imaging/tracking.h"
 #include "sim_core/physics/rod_geometry.h"
@@ -25,7 +26,15 @@ Simulator::Simulator(const gw::config::SimConfig& config, const VesselTree& vess
                                               3 * config.wire().shaft_edge_length_mm())),
       carm_(CArmFromConfig(config.imaging(), vessel)),
       control_period_s_(control_period_s),
-      limits_(limits) {
+      limits_(limits),
+      drive_{config.drive().max_translation_acceleration_mm_s2(),
+             config.drive().max_rotation_acceleration_rad_s2()} {
+  if (!(drive_.max_translation_acceleration_mm_s2 >= 0 &&
+        drive_.max_rotation_acceleration_rad_s2 >= 0 &&
+        std::isfinite(drive_.max_translation_acceleration_mm_s2) &&
+        std::isfinite(drive_.max_rotation_acceleration_rad_s2))) {
+    throw std::invalid_argument("Simulator: the drive's accelerations must be finite and >= 0");
+  }
   const auto& st = config_.stepper();
   params_.h_s = control_period_s_ / st.substeps_per_control_step();
   params_.rayleigh_mass = st.rayleigh_mass_damping();
@@ -118,12 +127,14 @@ void Simulator::Reset() {
   step_ = 0;
   stalled_steps_ = 0;
   clamped_actions_ = 0;
+  drive_speed_ = {};
   ComputeOutput(false, 0, 0);
 }
 
 void Simulator::SetInsertion(double inserted_mm, double base_angle_rad) {
   Place(std::clamp(inserted_mm, min_inserted_mm_, config_.max_inserted_length_mm()),
         base_angle_rad);
+  drive_speed_ = {};
   ComputeOutput(false, 0, 0);
 }
 
@@ -212,24 +223,45 @@ const StepOutput& Simulator::Step(const Action& requested) {
 
   const double T = control_period_s_;
   const double from = state_.inserted_mm;
-  const double to =
-      std::clamp(from + a.translation_mm_s * T, min_inserted_mm_, config_.max_inserted_length_mm());
   const double angle_from = state_.base_angle_rad;
-  const double angle_to = angle_from + a.rotation_rad_s * T;
+  // Where the drive has the base at fraction f of the step. Without a ramp at constant speed,
+  // the inserted length clamped at the step's end (bit for bit the simulator before the drive);
+  // with one along the ramp, the inserted length clamped where it reaches a limit, and the
+  // carriage standing there after it.
+  const AxisRamp translation(drive_speed_.translation_mm_s, a.translation_mm_s,
+                             drive_.max_translation_acceleration_mm_s2);
+  const AxisRamp rotation(drive_speed_.rotation_rad_s, a.rotation_rad_s,
+                          drive_.max_rotation_acceleration_rad_s2);
+  const double max_inserted_mm = config_.max_inserted_length_mm();
+  // Each branch whole: `from + v * T` compiles to the same fused multiply-add as before.
+  const double to_unclamped =
+      drive_.ramps() ? from + translation.DisplacementAt(T) : from + a.translation_mm_s * T;
+  const double to = std::clamp(to_unclamped, min_inserted_mm_, max_inserted_mm);
+  const double angle_to =
+      drive_.ramps() ? angle_from + rotation.DisplacementAt(T) : angle_from + a.rotation_rad_s * T;
+  auto inserted_at = [&](double f) {
+    if (!drive_.ramps()) return from + f * (to - from);
+    return std::clamp(from + translation.DisplacementAt(f * T), min_inserted_mm_, max_inserted_mm);
+  };
+  auto angle_at = [&](double f) {
+    if (!drive_.ramps()) return angle_from + f * (angle_to - angle_from);
+    return angle_from + rotation.DisplacementAt(f * T);
+  };
   const int substeps = config_.stepper().substeps_per_control_step();
   const Vec3 tip_before = state_.x_mm[0];
   const int tip_segment_before = state_.segment[0];
   output_.newton_iterations = 0;
   for (int s = 0; s < substeps; ++s) {
     const double f0 = static_cast<double>(s) / substeps, f1 = static_cast<double>(s + 1) / substeps;
-    if (!AdvanceSubstep(T / substeps, from + f0 * (to - from), from + f1 * (to - from),
-                        angle_from + f1 * (angle_to - angle_from), 0)) {
+    if (!AdvanceSubstep(T / substeps, inserted_at(f0), inserted_at(f1), angle_at(f1), 0)) {
       throw SimulationError(
           "the wire simulation did not converge at t = " + std::to_string(state_.time_s) +
           " s (control step " + std::to_string(step_) + ") even with " +
           std::to_string(1 << kMaxSubdivisions) + "x smaller sub-steps");
     }
   }
+  drive_speed_.translation_mm_s = to == to_unclamped ? translation.SpeedAt(T) : 0.0;
+  drive_speed_.rotation_rad_s = rotation.SpeedAt(T);
   // params_.h_s is still the last (possibly sub-divided) sub-step's length here.
   state_.base_force_n = stepper_->BaseForce(params_, external_, state_);
   params_.h_s = T / substeps;

@@ -6,7 +6,10 @@
 // (newton_step.h). Insertion: material nodes emerge from a clamped introducer at the
 // insertion point; the two outermost nodes outside are Dirichlet conditions (position,
 // tangent, base twist = commanded rotation). Inserted length stays within
-// [min_inserted_mm, max_inserted_length_mm]. A sub-step that fails, or whose Newton solve ends
+// [min_inserted_mm, max_inserted_length_mm]. With a drive ramp (`drive`, control/drive_ramp.h)
+// the base's speed follows the command no faster than the drive's accelerations, carried over
+// from step to step (a limit of travel stops it); without one it moves at the commanded speed
+// at once. A sub-step that fails, or whose Newton solve ends
 // short of 10x its tolerance, is split in two, up to three times (the last level accepts what
 // Newton reached); a failure after that throws SimulationError, the state the last good one.
 // Deterministic: the same config, vessel and actions give the same trajectory bit for bit.
@@ -21,6 +24,7 @@
 #include "idl/config/sim.pb.h"
 #include "sim_core/anatomy/vessel_tree.h"
 #include "sim_core/control/action.h"
+#include "sim_core/control/drive_ramp.h"
 #include "sim_core/imaging/carm.h"
 #include "sim_core/physics/newton_step.h"
 #include "sim_core/physics/rod_state.h"
@@ -65,6 +69,7 @@ struct StepOutput {
 
 class Simulator {
  public:
+  // Throws std::invalid_argument if the drive's accelerations are negative or not finite.
   Simulator(const gw::config::SimConfig& config, const VesselTree& vessel, double control_period_s,
             ActionLimits limits = {});
 
@@ -80,6 +85,10 @@ class Simulator {
   const CArm& carm() const { return carm_; }
   double control_period_s() const { return control_period_s_; }
   const ActionLimits& limits() const { return limits_; }
+  const DriveLimits& drive() const { return drive_; }
+  // The base's speed at the end of the last step (the drive's state; the command without a
+  // ramp, 0 after a reset).
+  const Action& drive_speed() const { return drive_speed_; }
   StepParameters& parameters() { return params_; }  // tests: contact off, damping
   ExternalForces& external_forces() { return external_; }
   uint64_t clamped_actions() const { return clamped_actions_; }
@@ -104,6 +113,8 @@ class Simulator {
   CArm carm_;
   double control_period_s_;
   ActionLimits limits_;
+  DriveLimits drive_;
+  Action drive_speed_;
   StepParameters params_;
   ExternalForces external_;
   std::unique_ptr<RodStepper> stepper_;

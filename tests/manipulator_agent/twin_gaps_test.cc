@@ -48,6 +48,17 @@ TEST(TwinGaps, TheIdealPresetChangesNothingAndTheBenchPresetEverything) {
               sim.wire().shaft_bending_stiffness_n_mm2() * b.stiffness_scale(), 1e-9);
 }
 
+TEST(TwinGaps, ThePhantomsSimulatorFollowsTheCarriageWithoutADriveRampOfItsOwn) {
+  // A model trained with the bench's drive ramp: the twin's carriage already ramps, so its
+  // simulator must not ramp the carriage's motion a second time.
+  gw::config::SimConfig sim = gw::sim::testing::DefaultSimConfig();
+  sim.mutable_drive()->set_max_translation_acceleration_mm_s2(50);
+  sim.mutable_drive()->set_max_rotation_acceleration_rad_s2(30);
+  const gw::config::SimConfig phantom = PhantomSimConfig(sim, Load("twin").gaps());
+  EXPECT_EQ(phantom.drive().max_translation_acceleration_mm_s2(), 0);
+  EXPECT_EQ(phantom.drive().max_rotation_acceleration_rad_s2(), 0);
+}
+
 TEST(TwinGaps, TheRealCArmStandsOffTheRegistrationByTheGap) {
   gw::sim::CArmGeometry g;
   g.isocenter_mm = {10, 20, 30};
