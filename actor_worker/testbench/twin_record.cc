@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace gw::actor {
@@ -127,14 +128,19 @@ std::optional<gw::learner::EpisodeOutcome> TrueOutcome(
 LoopLatencies DeviceLatencies(const std::vector<BenchStepRecord>& steps,
                               const std::vector<TwinDeviceRow>& device,
                               const std::map<uint64_t, TwinTruthRow>& truth) {
+  constexpr double kWindowS = 0.5;
   LoopLatencies latencies;
   auto same = [](double a, double b) {
     return std::abs(a - b) <= 1e-3 * std::max(1.0, std::abs(b));
   };
+  // `value` lies from `before` towards `command`, both ends included.
+  auto between = [&](double value, double before, double command) {
+    return same(value, before) || same(value, command) ||
+           (value >= std::min(before, command) && value <= std::max(before, command));
+  };
   const BenchStepRecord* previous = nullptr;
   for (const BenchStepRecord& r : steps) {
     if (r.command_sent_s <= 0) continue;
-    // A command equal to the one before cannot be told from that one's repeats: left out.
     const bool repeated = previous != nullptr && previous->episode == r.episode &&
                           previous->translation_mm_s == r.translation_mm_s &&
                           previous->rotation_rad_s == r.rotation_rad_s;
@@ -143,14 +149,25 @@ LoopLatencies DeviceLatencies(const std::vector<BenchStepRecord>& steps,
     auto it =
         std::lower_bound(device.begin(), device.end(), r.command_sent_s,
                          [](const TwinDeviceRow& row, double t) { return row.received_s < t; });
-    // The first frame after the send with the command's values; the agent repeats a set-point
-    // to feed the device's watchdog, so a few frames may pass first. Half a second at most.
-    for (; it != device.end() && it->received_s < r.command_sent_s + 0.5; ++it) {
-      if (same(it->translation_mm_s, r.translation_mm_s) &&
-          same(it->rotation_rad_s, r.rotation_rad_s)) {
+    const TwinDeviceRow before = it == device.begin() ? TwinDeviceRow{0, 0, 0} : *std::prev(it);
+    if (same(before.translation_mm_s, r.translation_mm_s) &&
+        same(before.rotation_rad_s, r.rotation_rad_s))
+      continue;
+    bool responded = false;
+    for (; it != device.end() && it->received_s < r.command_sent_s + kWindowS; ++it) {
+      if (!responded &&
+          between(it->translation_mm_s, before.translation_mm_s, r.translation_mm_s) &&
+          between(it->rotation_rad_s, before.rotation_rad_s, r.rotation_rad_s) &&
+          !(same(it->translation_mm_s, before.translation_mm_s) &&
+            same(it->rotation_rad_s, before.rotation_rad_s))) {
+        responded = true;
         latencies.acquired_to_device_s.push_back(it->received_s - r.frame_stamp_s);
         if (const auto t = truth.find(r.frame_seq); t != truth.end() && t->second.published_s > 0)
           latencies.published_to_device_s.push_back(it->received_s - t->second.published_s);
+      }
+      if (same(it->translation_mm_s, r.translation_mm_s) &&
+          same(it->rotation_rad_s, r.rotation_rad_s)) {
+        latencies.acquired_to_setpoint_s.push_back(it->received_s - r.frame_stamp_s);
         break;
       }
     }

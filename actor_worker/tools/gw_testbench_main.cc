@@ -339,16 +339,19 @@ int Run(const gw::deploy::CommandLine& cli) {
       gw::actor::WriteBenchEpisodesCsv(rows, vessel, eval_dir / "episodes.csv");  // + truth
       const gw::actor::LoopLatencies latency = gw::actor::DeviceLatencies(
           all_steps, gw::actor::ReadTwinDevice(twin / "twin_device.csv"), truth);
-      auto summary = [](const char* what, const std::vector<double>& s) {
+      auto summary = [](const char* from, const char* to, const std::vector<double>& s) {
         if (s.empty()) return;
         spdlog::info(
-            "loop latency, {} -> velocity frame on the device ({} commands): p50 {:.1f} ms, p99 "
-            "{:.1f} ms, max {:.1f} ms",
-            what, s.size(), 1e3 * gw::deploy::Quantile(s, 0.5), 1e3 * gw::deploy::Quantile(s, 0.99),
-            1e3 * gw::deploy::Quantile(s, 1.0));
+            "loop latency, {} -> {} ({} commands): p50 {:.1f} ms, p99 {:.1f} ms, max "
+            "{:.1f} ms",
+            from, to, s.size(), 1e3 * gw::deploy::Quantile(s, 0.5),
+            1e3 * gw::deploy::Quantile(s, 0.99), 1e3 * gw::deploy::Quantile(s, 1.0));
       };
-      summary("frame acquired", latency.acquired_to_device_s);
-      summary("frame published", latency.published_to_device_s);
+      summary("frame acquired", "velocity frame on the device", latency.acquired_to_device_s);
+      summary("frame published", "velocity frame on the device", latency.published_to_device_s);
+      // The agent's acceleration ramp included: when the device runs at the commanded speed.
+      summary("frame acquired", "the commanded speed on the device",
+              latency.acquired_to_setpoint_s);
     } catch (const std::exception& e) {
       spdlog::error("the twin's records could not be read, the report has no truth: {}", e.what());
     }

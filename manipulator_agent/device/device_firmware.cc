@@ -150,6 +150,8 @@ void DeviceFirmware::Execute(const Frame& frame, int64_t now_ms) {
       mode_ = DeviceMode::kHoming;
       return Ack(frame.seq);
     case MessageType::kStop:
+      ++counters_.stops;
+      last_set_point_ = {};
       motion_->SetTarget(0, 0);
       watchdog_expired_ = false;
       if (mode_ == DeviceMode::kMoving || mode_ == DeviceMode::kWatchdogStop)
@@ -182,7 +184,7 @@ void DeviceFirmware::Execute(const Frame& frame, int64_t now_ms) {
         return refuse(NakReason::kRange);
       }
       ++counters_.velocities;
-      last_velocity_ = v;
+      last_velocity_ = last_set_point_ = v;
       motion_->SetTarget(v.translation_mm_s, v.rotation_rad_s);
       watchdog_expired_ = false;
       mode_ = DeviceMode::kMoving;

@@ -29,7 +29,7 @@ struct FirmwareSettings {
 
 struct FirmwareCounters {
   uint64_t frames = 0, acks = 0, naks = 0, executed = 0, retransmissions = 0, stale = 0;
-  uint64_t velocities = 0, watchdog_stops = 0, estops = 0;
+  uint64_t velocities = 0, stops = 0, watchdog_stops = 0, estops = 0;
 };
 
 class DeviceFirmware {
@@ -54,6 +54,9 @@ class DeviceFirmware {
   const protocol::DecoderCounters& decoder_counters() const { return decoder_.counters(); }
   // The last VELOCITY executed, for benchmarks: its values and when its last byte arrived.
   protocol::VelocityPayload last_velocity() const { return last_velocity_; }
+  // The host's last executed set-point: its last velocity frame, or 0 after a STOP (counted in
+  // counters().stops). What a log of the set-points the device followed records.
+  protocol::VelocityPayload last_set_point() const { return last_set_point_; }
   bool estop_latched() const { return estop_latched_; }
 
  private:
@@ -81,6 +84,7 @@ class DeviceFirmware {
   int64_t last_rx_ms_, last_tick_ms_, last_status_ms_;
   bool garbage_ = false, silent_ = false;
   protocol::VelocityPayload last_velocity_;
+  protocol::VelocityPayload last_set_point_;
   FirmwareCounters counters_;
 };
 

@@ -10,9 +10,10 @@
 // the ideal twin, and twin_bench.pbtxt): the phantom, wire, C-arm, detector and device differ
 // from the model the tracker registers and the policy trained on.
 // The simulator's ground truth (tip, branch, inserted length, forces, entanglement) goes to the
-// twin's log and to D/twin_truth.csv, one row per published frame, and every velocity frame the
-// device receives to D/twin_device.csv (for the loop's latency); never onto the domain, where the
-// policy could see them. Ends after --seconds or on SIGINT / SIGTERM; exit 0.
+// twin's log and to D/twin_truth.csv, one row per published frame, and every set-point the device
+// receives (velocity frames, and a STOP as 0) to D/twin_device.csv (for the loop's latency);
+// never onto the domain, where the policy could see them. Ends after --seconds or on SIGINT /
+// SIGTERM; exit 0.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -234,16 +235,17 @@ int main(int argc, char** argv) {
     const double seconds = cli.IsSet("seconds") ? cli.GetDouble("seconds") : -1;
     uint8_t buffer[512];
     uint64_t published_step = UINT64_MAX;
-    uint64_t logged_velocities = 0;
+    uint64_t logged_set_points = 0;
     try {
       while (!gw::deploy::ShutdownSignal::Requested() &&
              (seconds < 0 || now_ms() < seconds * 1000)) {
         const size_t n = port.Read(buffer, sizeof buffer, 1);
         if (n > 0) {
           firmware.Receive(buffer, n, now_ms());
-          if (device_log.is_open() && firmware.counters().velocities != logged_velocities) {
-            logged_velocities = firmware.counters().velocities;
-            const auto v = firmware.last_velocity();
+          const uint64_t set_points = firmware.counters().velocities + firmware.counters().stops;
+          if (device_log.is_open() && set_points != logged_set_points) {
+            logged_set_points = set_points;
+            const auto v = firmware.last_set_point();
             device_log << std::fixed << gw::deploy::EpochSeconds() << "," << v.translation_mm_s
                        << "," << v.rotation_rad_s << "\n";
             device_log.flush();

@@ -108,25 +108,36 @@ TEST(TwinRecord, TheTruthJudgesByTheTasksRulesAndTheLatencyJoinsTheDeviceLog) {
   EXPECT_EQ(TrueOutcome(truth, vessel, t, 1, 4, 15), gw::learner::EpisodeOutcome::kEntanglement);
   EXPECT_EQ(TrueOutcome(truth, vessel, t, 1, 99, 15), std::nullopt);
 
-  // Latency: the first device frame after the send with the command's values; a repeated
-  // command is left out (it cannot be told from its predecessor's repeats).
-  std::vector<BenchStepRecord> steps(3);
-  for (int k = 0; k < 3; ++k) {
+  // Latency. The agent ramps its set-points, so a command's first frame on the device lies on
+  // the way from the speed before towards the command; its values come at the ramp's end.
+  // A repeated command, and one the device already follows, are left out.
+  std::vector<BenchStepRecord> steps(4);
+  for (int k = 0; k < 4; ++k) {
     steps[k].frame_seq = static_cast<uint64_t>(k + 1);
     steps[k].frame_stamp_s = 100.0 + k;
     steps[k].command_sent_s = 100.05 + k;
-    steps[k].translation_mm_s = k == 2 ? 4 : 5;  // steps 0 and 1 the same command
   }
+  steps[0].translation_mm_s = steps[1].translation_mm_s = 5;  // the same command twice
+  steps[2].translation_mm_s = 4;
+  steps[3].translation_mm_s = 3;  // what the device already follows
   truth.clear();
-  for (uint64_t k = 1; k <= 3; ++k) truth[k] = {k, 0, {}, "", false, 100.0 + (k - 1) + 0.03};
+  for (uint64_t k = 1; k <= 4; ++k) truth[k] = {k, 0, {}, "", false, 100.0 + (k - 1) + 0.03};
   const std::vector<TwinDeviceRow> device = {
-      {100.02, 5, 0}, {100.06, 3, 0}, {100.07, 5, 0}, {102.08, 4, 0}};
+      {99.90, 0, 0},                                       // standing before the first command
+      {100.055, -0.5, 0},                                  // away from the command: not its frame
+      {100.06, 0.5, 0},   {100.10, 3, 0}, {100.15, 5, 0},  // its ramp, then its values
+      {102.03, 5, 0},                                      // a keepalive before the next send
+      {102.07, 4.5, 0},   {102.08, 4, 0},                  // the next command's ramp
+      {102.60, 3, 0}};                                     // the device follows 3 before step 3
   const LoopLatencies l = DeviceLatencies(steps, device, truth);
   ASSERT_EQ(l.acquired_to_device_s.size(), 2u);
-  EXPECT_NEAR(l.acquired_to_device_s[0], 0.07, 1e-9);
-  EXPECT_NEAR(l.acquired_to_device_s[1], 0.08, 1e-9);
+  EXPECT_NEAR(l.acquired_to_device_s[0], 0.06, 1e-9);
+  EXPECT_NEAR(l.acquired_to_device_s[1], 0.07, 1e-9);
   ASSERT_EQ(l.published_to_device_s.size(), 2u);
-  EXPECT_NEAR(l.published_to_device_s[0], 0.04, 1e-9);
+  EXPECT_NEAR(l.published_to_device_s[0], 0.03, 1e-9);
+  ASSERT_EQ(l.acquired_to_setpoint_s.size(), 2u);
+  EXPECT_NEAR(l.acquired_to_setpoint_s[0], 0.15, 1e-9);
+  EXPECT_NEAR(l.acquired_to_setpoint_s[1], 0.08, 1e-9);
 }
 
 }  // namespace

@@ -95,6 +95,22 @@ TEST(DeviceFirmware, ARetransmissionIsAnsweredButNotExecutedTwiceAndOlderSeqsAre
   EXPECT_EQ(bench.firmware().last_velocity().translation_mm_s, 5.0f);
 }
 
+TEST(DeviceFirmware, AStopIsASetPointOfZero) {
+  // The twin logs every set-point the device follows (the loop's latency is read from it): a
+  // STOP is one, of 0, and the last velocity frame stays what it was.
+  Bench bench;
+  bench.Home();
+  bench.Send(protocol::MakeVelocity(bench.NextSeq(), {5, 1}));
+  EXPECT_EQ(bench.firmware().last_set_point().translation_mm_s, 5.0f);
+  EXPECT_EQ(bench.firmware().last_set_point().rotation_rad_s, 1.0f);
+  const uint64_t stops = bench.firmware().counters().stops;
+  bench.Send(protocol::MakeFrame(MessageType::kStop, bench.NextSeq()));
+  EXPECT_EQ(bench.firmware().counters().stops, stops + 1);
+  EXPECT_EQ(bench.firmware().last_set_point().translation_mm_s, 0.0f);
+  EXPECT_EQ(bench.firmware().last_set_point().rotation_rad_s, 0.0f);
+  EXPECT_EQ(bench.firmware().last_velocity().translation_mm_s, 5.0f);
+}
+
 TEST(DeviceFirmware, AbsurdValuesAndUnknownFramesAreRefusedAndStop) {
   Bench bench;
   bench.Home();
