@@ -1,9 +1,9 @@
-// DriveRamp: the manipulator's drive, whose speed follows the commanded speed no faster than an
-// acceleration limit per axis. gw-manipulator's safety layer ramps every set-point it sends to
-// the device this way (rule 9 of manipulator_agent/safety/safety_supervisor.h: by default
-// 50 mm/s^2 and 30 rad/s^2), so on a bench a command reversing the translation from -10 to
-// +10 mm/s takes 0.4 s, three control steps at 7.5 Hz. A simulator that trains a policy for that
-// bench moves its base the same way.
+// The drive ramp (DriveLimits, AxisRamp): the manipulator's drive, whose speed follows the
+// commanded speed no faster than an acceleration limit per axis. gw-manipulator's safety layer
+// ramps every set-point it sends to the device this way (rule 9 of
+// manipulator_agent/safety/safety_supervisor.h: by default 50 mm/s^2 and 30 rad/s^2), so on a
+// bench a command reversing the translation from -10 to +10 mm/s takes 0.4 s, three control
+// steps at 7.5 Hz. A simulator that trains a policy for that bench moves its base the same way.
 //
 // One axis over one control step, from speed v0 towards the command c with limit a > 0: the speed
 // changes at a until it reaches c, at t* = |c - v0| / a, then stays at c. With s = sign(c - v0):
