@@ -100,13 +100,6 @@ std::vector<pid_t> TaggedProcesses(const std::string& tag) {
   return pids;
 }
 
-// Whether `pid` still runs: it exists and is not a zombie.
-bool StillRunning(pid_t pid) {
-  if (::kill(pid, 0) != 0) return false;
-  const std::vector<std::string> fields = StatFieldsAfterCommand("/proc/" + std::to_string(pid));
-  return !fields.empty() && fields[0] != "Z";
-}
-
 // SIGKILLs every process with the tag until none is left (bounded: a process forked between
 // two scans is found by the next one), and reaps those that are this process's children.
 void KillTagged(const std::string& tag) {
@@ -126,7 +119,7 @@ void KillTagged(const std::string& tag) {
   // outlived the ChildProcess (child_process_test, once in CI). Wait until each is gone.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   for (const pid_t pid : killed) {
-    while (StillRunning(pid) && std::chrono::steady_clock::now() < deadline) {
+    while (ProcessRunning(pid) && std::chrono::steady_clock::now() < deadline) {
       ::waitpid(pid, nullptr, WNOHANG);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
@@ -146,6 +139,12 @@ void BecomeSubreaper() {
 }
 
 }  // namespace
+
+bool ProcessRunning(pid_t pid) {
+  if (::kill(pid, 0) != 0) return false;
+  const std::vector<std::string> fields = StatFieldsAfterCommand("/proc/" + std::to_string(pid));
+  return !fields.empty() && fields[0] != "Z";
+}
 
 ChildProcess::ChildProcess(std::vector<std::string> argv, std::string output_path)
     : tag_(NewTag()), output_path_(std::move(output_path)) {

@@ -40,6 +40,9 @@ class ChildProcess {
   std::string output_path_;
 };
 
+// Whether `pid` still runs: it exists and is not a zombie.
+bool ProcessRunning(pid_t pid);
+
 // Folder of the running executable (build/bin).
 std::string ExecutableDir();
 // A gwnav executable beside it (build/bin/NAME).

@@ -6,7 +6,6 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <string>
 #include <thread>
@@ -15,14 +14,6 @@ namespace t = gw::testing;
 using namespace std::chrono_literals;
 
 namespace {
-
-// Whether `pid` is a live process (a zombie counts as ended).
-bool Running(pid_t pid) {
-  if (::kill(pid, 0) != 0) return errno != ESRCH;
-  const std::string stat = t::ReadFile("/proc/" + std::to_string(pid) + "/stat");
-  const size_t close = stat.rfind(')');
-  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
-}
 
 // Starts `script` under bash, which writes the background process's pid to PIDFILE, and
 // returns that pid once written.
@@ -47,9 +38,10 @@ TEST(ChildProcess, EndsTheBackgroundProcessesOfAScriptThatIsStillRunning) {
         dir + "/out.log");
     background = StartAndReadPid(script, dir + "/pid");
     ASSERT_GT(background, 0);
-    EXPECT_TRUE(Running(background));
+    EXPECT_TRUE(t::ProcessRunning(background));
   }
-  EXPECT_FALSE(Running(background)) << "pid " << background << " outlived its ChildProcess";
+  EXPECT_FALSE(t::ProcessRunning(background))
+      << "pid " << background << " outlived its ChildProcess";
 }
 
 TEST(ChildProcess, EndsWhatAScriptThatExitedLeftBehind) {
@@ -63,15 +55,16 @@ TEST(ChildProcess, EndsWhatAScriptThatExitedLeftBehind) {
     background = StartAndReadPid(script, dir + "/pid");
     ASSERT_EQ(script.WaitExit(10s), std::optional<int>(0)) << script.Output();
     ASSERT_GT(background, 0);
-    EXPECT_TRUE(Running(background));
+    EXPECT_TRUE(t::ProcessRunning(background));
   }
-  EXPECT_FALSE(Running(background)) << "pid " << background << " outlived its ChildProcess";
+  EXPECT_FALSE(t::ProcessRunning(background))
+      << "pid " << background << " outlived its ChildProcess";
 }
 
 TEST(ChildProcess, LeavesAnotherChildProcessAlone) {
   const std::string dir = t::MakeTempDir("child_other");
   t::ChildProcess kept({"/bin/sleep", "600"}, dir + "/kept.log");
   { t::ChildProcess ended({"/bin/sleep", "600"}, dir + "/ended.log"); }
-  EXPECT_TRUE(Running(kept.pid()));
+  EXPECT_TRUE(t::ProcessRunning(kept.pid()));
   EXPECT_FALSE(kept.WaitExit(0ms).has_value());
 }
